@@ -535,6 +535,12 @@ class IkedaDamping:
         b = b.transpose("phi_a", "omega")
         return cls(b["phi_a"].values, b["omega"].values, b.values, inertia_kg_m2, frequency)
 
+    def tabulated(self, omega: float) -> TabulatedDamping:
+        """The curve ν_e(A) [1/s] at one roll frequency [rad/s] as a :class:`TabulatedDamping`."""
+        if not (np.isfinite(omega) and omega > 0):
+            raise ValueError(f"IkedaDamping.tabulated: omega must be > 0 [rad/s], got {plain(omega)}")
+        return self._at(float(omega))
+
     def _at(self, omega: float) -> TabulatedDamping:
         """The curve ν_e(A) at one frequency (linear in ω between columns, nearest outside), cached."""
         key = float(omega)

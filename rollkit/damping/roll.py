@@ -30,7 +30,8 @@ import numpy as np
 
 from rollkit import RollkitWarning
 
-__all__ = ["ViscousRollDamping", "coefficient_roll_damping", "ikeda_roll_damping", "roll_inertia"]
+__all__ = ["RollDampingBatch", "ViscousRollDamping", "coefficient_roll_damping", "ikeda_roll_damping",
+           "roll_inertia", "table_roll_damping"]
 
 
 @dataclass(frozen=True)
@@ -39,15 +40,18 @@ class ViscousRollDamping:
 
     Attributes
     ----------
-    kind : {"none", "polynomial", "ikeda"}
+    kind : {"none", "polynomial", "ikeda", "table"}
     inertia_kg_m2 : float
         Total roll inertia the per-unit coefficients refer to [kg m²].
     nu, alpha, beta : float
         Per unit ``inertia_kg_m2``: [1/s], [1/rad], [s/rad²] (``polynomial``).
     ikeda : object, optional
-        A :class:`rollkit.damping.models.IkedaDamping` of the viscous components (``ikeda``).
+        A :class:`rollkit.damping.models.IkedaDamping` of the viscous components (``ikeda``),
+        or a :class:`rollkit.damping.models.TabulatedDamping` ``ν_e(A)`` per unit
+        ``inertia_kg_m2`` (``table``).
     frequency : float, optional
-        Roll frequency of the response [rad/s] for ``ikeda``.
+        Roll frequency of the response [rad/s] for ``ikeda`` and ``table`` (the instantaneous
+        amplitude ``sqrt(φ² + (φ'/ω)²)`` is taken with it).
     label : str
         What the damping is (reported in results).
     """
@@ -62,14 +66,14 @@ class ViscousRollDamping:
     label: str = "none"
 
     def __post_init__(self) -> None:
-        if self.kind not in ("none", "polynomial", "ikeda"):
-            raise ValueError(f"ViscousRollDamping.kind: expected none, polynomial or ikeda, got {self.kind!r}")
+        if self.kind not in ("none", "polynomial", "ikeda", "table"):
+            raise ValueError(f"ViscousRollDamping.kind: expected none, polynomial, ikeda or table, got {self.kind!r}")
         for name in ("nu", "alpha", "beta"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= 0):
                 raise ValueError(f"roll damping {name} must be a finite number >= 0, got {v:g}")
-        if self.kind == "ikeda" and (self.ikeda is None or not self.frequency):
-            raise ValueError("ViscousRollDamping(kind='ikeda') needs an IkedaDamping and a frequency")
+        if self.kind in ("ikeda", "table") and (self.ikeda is None or not self.frequency):
+            raise ValueError(f"ViscousRollDamping(kind={self.kind!r}) needs a damping table and a frequency")
         if self.kind == "polynomial":
             from rollkit.damping.models import PolynomialDamping
 
@@ -81,6 +85,8 @@ class ViscousRollDamping:
             return np.zeros_like(np.asarray(dphi, float))
         if self.kind == "polynomial":  # the damping models' own moment (rollkit.damping.models)
             return self._model.moment(phi, dphi, self.frequency or 0.0, self.inertia_kg_m2)
+        if self.kind == "table":
+            return self.ikeda.moment(phi, dphi, self.frequency, self.inertia_kg_m2)
         return self.ikeda.moment(phi, dphi, self.frequency)
 
     def nu_e(self, amplitude_rad: np.ndarray | float, omega: float) -> np.ndarray:
@@ -92,6 +98,8 @@ class ViscousRollDamping:
             from rollkit.damping.models import nu_equivalent
 
             return nu_equivalent(A, omega, self.nu, self.alpha, self.beta)
+        if self.kind == "table":
+            return self.ikeda.curve(A)
         return self.ikeda.nu_e(A, omega) * self.ikeda.inertia_kg_m2 / self.inertia_kg_m2
 
 
@@ -146,3 +154,177 @@ def ikeda_roll_damping(ship, radiation, omega: float, speed_m_s: float = 0.0,
     table = IkedaDamping(amp, np.array([float(omega)]), np.maximum(visc, 0.0), inertia, frequency=float(omega))
     return ViscousRollDamping("ikeda", inertia, ikeda=table, frequency=float(omega),
                               label=f"ikeda (viscous components at {float(omega):.4g} rad/s)")
+
+
+def table_roll_damping(amplitude_rad: np.ndarray, nu_e: np.ndarray, omega: float, inertia_kg_m2: float, *,
+                       label: str) -> ViscousRollDamping:
+    """Viscous roll damping from a curve ``ν_e(A)`` [1/s] per unit ``inertia_kg_m2`` at frequency ω.
+
+    The moment is ``I 2 ν_e(A_inst) φ'`` with ``A_inst = sqrt(φ² + (φ'/ω)²)``; between and beyond
+    the tabulated amplitudes the rules of :class:`rollkit.damping.models.TabulatedDamping`
+    (linear, held below the first point, continued with the last non-negative slope above).
+    Negative values are an error (a damping that feeds energy in is never meant here).
+    """
+    from rollkit.damping.models import TabulatedDamping
+
+    nu = np.asarray(nu_e, float)
+    if np.any(nu < 0):
+        raise ValueError(f"roll damping {label}: nu_e(A) must be >= 0, got min {float(nu.min()):.4g} 1/s")
+    if not (math.isfinite(omega) and omega > 0 and math.isfinite(inertia_kg_m2) and inertia_kg_m2 > 0):
+        raise ValueError(f"roll damping {label}: omega and inertia must be > 0, got {omega!r}, {inertia_kg_m2!r}")
+    return ViscousRollDamping("table", float(inertia_kg_m2), ikeda=TabulatedDamping(np.asarray(amplitude_rad, float), nu),
+                              frequency=float(omega), label=label)
+
+
+class RollDampingBatch:
+    """The moments of one :class:`ViscousRollDamping` per run of a batch, in one vectorised call.
+
+    A batch of runs (the eight Table 2 waves, each with its own Ikeda table at its ω_e/2) would
+    otherwise call every run's damping separately at every stage. Polynomial rows are
+    ``I (2 ν φ' + α φ'|φ'| + β φ'³)``; tabulated rows (``ikeda``, ``table``) sharing one amplitude
+    grid are stacked into one :class:`rollkit.damping.models.TabulatedDamping` of ``(n_runs,
+    n_amplitudes)`` at each row's own frequency; anything else falls back to the row's own
+    :meth:`ViscousRollDamping.moment`. The result equals the rows' moments (tests).
+
+    Parameters
+    ----------
+    dampers : sequence of ViscousRollDamping
+        One per run.
+    """
+
+    def __init__(self, dampers) -> None:
+        from rollkit.damping.models import TabulatedDamping
+
+        self.dampers = list(dampers)
+        n = len(self.dampers)
+        self.n = n
+        kinds = np.array([d.kind for d in self.dampers])
+        self._poly = np.flatnonzero(kinds == "polynomial")
+        self._pi = np.array([self.dampers[i].inertia_kg_m2 for i in self._poly])
+        self._pn = np.array([self.dampers[i].nu for i in self._poly])
+        self._pa = np.array([self.dampers[i].alpha for i in self._poly])
+        self._pb = np.array([self.dampers[i].beta for i in self._poly])
+        tab_rows = np.flatnonzero((kinds == "ikeda") | (kinds == "table"))
+        curves, inert = [], []
+        for i in tab_rows:
+            d = self.dampers[i]
+            if d.kind == "ikeda":
+                curves.append(d.ikeda.tabulated(d.frequency))
+                inert.append(d.ikeda.inertia_kg_m2)
+            else:
+                curves.append(d.ikeda)
+                inert.append(d.inertia_kg_m2)
+        grids = {c.amplitude.tobytes() for c in curves}
+        self._other = np.zeros(0, int)
+        self._uniform = None
+        if len(grids) <= 1 and all(c.table.ndim == 1 for c in curves):
+            self._tab = tab_rows
+            self._table = TabulatedDamping(curves[0].amplitude, np.stack([c.table for c in curves])) if curves else None
+            self._ti = np.asarray(inert, float)
+            self._tw = np.array([self.dampers[i].frequency for i in tab_rows], float)
+            if curves:
+                amp = curves[0].amplitude
+                step = np.diff(amp)
+                if np.allclose(step, step[0], rtol=1e-9, atol=0.0):
+                    # equally spaced amplitudes (Ikeda's 1-60 deg): the index by division, the rows
+                    # flattened; the same rules as TabulatedDamping.curve (held below the grid,
+                    # continued with the last non-negative slope above it)
+                    last, slope = self._table._tail
+                    self._uniform = (float(amp[0]), float(step[0]), amp.size, float(amp[-1]),
+                                     np.ascontiguousarray(self._table.table).ravel(),
+                                     np.arange(tab_rows.size) * amp.size, last, slope)
+        else:
+            self._tab = np.zeros(0, int)
+            self._other = tab_rows
+
+    def moment(self, phi: np.ndarray, dphi: np.ndarray) -> np.ndarray:
+        """Damping moments [N m], shape ``(n_runs,)``, with the sign of the roll velocity."""
+        out = np.zeros(self.n)
+        if self._poly.size:
+            v = dphi[self._poly]
+            out[self._poly] = self._pi * (2.0 * self._pn * v + self._pa * v * np.abs(v) + self._pb * v * v * v)
+        if self._uniform is not None and _tab_moment is not None and self._tab.size == self.n:
+            a0, da, n, a_last, flat, offset, last, slope = self._uniform
+            _tab_moment(np.ascontiguousarray(phi, dtype=float), np.ascontiguousarray(dphi, dtype=float),
+                        self._tw, self._ti, a0, da, n, a_last, flat, last, slope, out)
+            return out
+        if self._tab.size:
+            p, v = phi[self._tab], dphi[self._tab]
+            a_inst = np.sqrt(p * p + (v / self._tw) ** 2)
+            out[self._tab] = self._ti * 2.0 * self._curve(a_inst) * v
+        for i in self._other:
+            out[i] = self.dampers[i].moment(phi[i:i + 1], dphi[i:i + 1])[0]
+        return out
+
+    def compiled_parameters(self) -> dict | None:
+        """Per-run arrays for a compiled loop, or None when a row is not representable.
+
+        ``kind`` (0 none, 1 polynomial, 2 tabulated), ``inertia``, ``nu``, ``alpha``, ``beta``,
+        ``omega`` (the tabulated rows' frequency), and the tabulated rows' equally spaced
+        grid ``a0``, ``da``, ``n``, ``a_last`` with ``flat`` (row r at ``r n … r n + n - 1``),
+        ``last``, ``slope`` (the continuation above the grid).
+        """
+        if self._other.size or (self._tab.size and self._uniform is None):
+            return None
+        nb = self.n
+        kind = np.zeros(nb, np.int64)
+        inertia, nu, alpha, beta = (np.zeros(nb) for _ in range(4))
+        omega, last, slope = np.ones(nb), np.zeros(nb), np.zeros(nb)
+        kind[self._poly] = 1
+        inertia[self._poly], nu[self._poly], alpha[self._poly], beta[self._poly] = self._pi, self._pn, self._pa, self._pb
+        a0, da, n, a_last = 0.0, 1.0, 2, 0.0
+        flat = np.zeros(2 * nb)
+        if self._tab.size:
+            a0, da, n, a_last, tflat, _, tlast, tslope = self._uniform
+            flat = np.zeros(nb * n)
+            for j, r in enumerate(self._tab):
+                flat[r * n:(r + 1) * n] = tflat[j * n:(j + 1) * n]
+            kind[self._tab] = 2
+            inertia[self._tab], omega[self._tab] = self._ti, self._tw
+            last[self._tab], slope[self._tab] = tlast, tslope
+        return {"kind": kind, "inertia": inertia, "nu": nu, "alpha": alpha, "beta": beta, "omega": omega,
+                "a0": float(a0), "da": float(da), "n": int(n), "a_last": float(a_last), "flat": flat,
+                "last": np.ascontiguousarray(last, dtype=float), "slope": np.ascontiguousarray(slope, dtype=float)}
+
+    def _curve(self, a: np.ndarray) -> np.ndarray:
+        """``ν_e`` of the tabulated rows at their amplitudes ``a`` [1/s]."""
+        if self._uniform is None:
+            return self._table.curve(a)
+        a0, da, n, a_last, flat, offset, last, slope = self._uniform
+        x = np.minimum(np.maximum((a - a0) / da, 0.0), n - 1.0)
+        i = np.minimum(x.astype(np.intp), n - 2)
+        u = x - i
+        i += offset
+        lo = flat[i]
+        nu = lo + u * (flat[i + 1] - lo)
+        return np.where(a > a_last, last + slope * (a - a_last), nu)
+
+
+def _tab_moment_py(phi, dphi, omega, inertia, a0, da, n, a_last, flat, last, slope, out):  # pragma: no cover
+    """Compiled :meth:`RollDampingBatch.moment` when every row is tabulated on one equally spaced
+    grid (row r's curve is ``flat[r n:(r + 1) n]``): ``I 2 ν_e(A_inst) φ'``, the rules of
+    :meth:`RollDampingBatch._curve`."""
+    for r in range(phi.size):
+        v = dphi[r]
+        a = math.sqrt(phi[r] * phi[r] + (v / omega[r]) ** 2)
+        if a > a_last:
+            nu = last[r] + slope[r] * (a - a_last)
+        else:
+            x = min(max((a - a0) / da, 0.0), n - 1.0)
+            i = min(int(x), n - 2)
+            u = x - i
+            lo = flat[r * n + i]
+            nu = lo + u * (flat[r * n + i + 1] - lo)
+        out[r] = inertia[r] * 2.0 * nu * v
+
+
+try:
+    import os as _os
+
+    if _os.environ.get("ROLLKIT_NO_NUMBA", "").strip().lower() in ("1", "true", "yes", "on"):
+        raise ImportError("ROLLKIT_NO_NUMBA set")
+    import numba as _numba
+except ImportError:   # the NumPy path (RollDampingBatch._curve)
+    _tab_moment = None
+else:
+    _tab_moment = _numba.njit(cache=True, nogil=True)(_tab_moment_py)

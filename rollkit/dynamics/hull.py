@@ -62,9 +62,10 @@ import xarray as xr
 from rollkit import RollkitWarning
 from rollkit.core.odeint import rk4_step
 from rollkit.core.units import annotate
+from rollkit.dynamics import gz_loop
 from rollkit.hydrodynamics.retardation import RadiationModel
-from rollkit.hydrostatics.pressure import HullPressure, station_wave
-from rollkit.damping.roll import ViscousRollDamping
+from rollkit.hydrostatics.pressure import HullPressure, ship_station_wave, station_wave
+from rollkit.damping.roll import RollDampingBatch, ViscousRollDamping
 from rollkit.ship import Ship
 
 __all__ = ["DOFS6", "RUNGS", "HullSimulator", "RegularWave", "ViscousRollDamping", "default_dt_s"]
@@ -246,9 +247,12 @@ class HullSimulator:
     def _hydro(self, q: np.ndarray, t: float, wave: RegularWave | dict | None) -> np.ndarray:
         """Hydrostatic + Froude-Krylov forces and weight, (batch, 6) [N, N m] about G.
 
-        ``wave`` is one wave for every row, or per-row arrays (:meth:`_wave_rows`: ``amplitude``,
-        ``k``, ``heading``, ``omega_e``, ``phase``, shape (batch, 1); calm rows have amplitude 0),
-        so that a batch of runs in different waves costs one kernel call.
+        ``wave`` is one wave for every row, or per-row arrays (:meth:`_wave_rows`, shape
+        (batch, 1); calm rows have amplitude 0), so that a batch of runs in different waves
+        costs one kernel call. The incident wave at the stations is
+        :func:`rollkit.hydrostatics.pressure.station_wave` at ``X = x_G + (x - x_G)``,
+        ``Y = y_G + (x - x_G) ψ`` (:func:`~rollkit.hydrostatics.pressure.ship_station_wave`,
+        compiled: this runs four times a step).
         """
         nb = q.shape[0]
         heave = q[:, 2] + self.heave_eq
@@ -257,22 +261,19 @@ class HullSimulator:
         if isinstance(wave, RegularWave):
             wave = self._wave_rows([wave] * nb)
         if wave is None:
-            f = self.pressure.forces(heave, roll, pitch, tilt_arm=True)
+            f = self.pressure.forces_array(heave, roll, pitch, tilt_arm=True)
         else:
-            x_e = q[:, 0:1] + self.dx_st[None, :]
-            y_e = q[:, 1:2] + self.arm_st[None, :] * q[:, 5:6]
-            zeta, zx = station_wave(x_e, y_e, t, wave["amplitude"] * self._ramp(t), wave["k"], wave["heading"],
-                                    wave["omega_e"], wave["phase"], q[:, 5:6])
+            zeta, zx = ship_station_wave(q[:, 0], q[:, 1], q[:, 5], self.dx_st, self.arm_st, t,
+                                         wave["a1"] * self._ramp(t), wave["kc1"], wave["ks1"], wave["we1"],
+                                         wave["ph1"])
             # the slope is passed on every rung: the pitch moment of the surge Froude-Krylov force
             # acts on the 3dof rung too (only the surge motion is held there)
-            f = self.pressure.forces(heave, roll, pitch, zeta, zx, wave["k"][:, 0],
-                                     stretching=self.stretching, smith=self.smith, tilt_arm=True)
+            f = self.pressure.forces_array(heave, roll, pitch, zeta, zx, wave["k1"],
+                                           stretching=self.stretching, smith=self.smith, tilt_arm=True)
         out = np.zeros((nb, 6))
-        out[:, 0] = f.fx
-        out[:, 2] = f.fz - self.mass * self.pressure.g
-        out[:, 3] = f.mx
-        out[:, 4] = f.my
-        out[:, 5] = f.mz
+        out[:, 0] = f[0]
+        out[:, 2] = f[1] - self.mass * self.pressure.g
+        out[:, 3:6] = f[2:5].T
         return out
 
     def _diffraction(self, wave: RegularWave) -> np.ndarray:
@@ -380,8 +381,13 @@ class HullSimulator:
         fd = [self._diffraction(w) * w.amplitude_m * np.exp(1j * w.phase_rad) if (w is not None and w.height_m > 0)
               else np.zeros(6, complex) for w in run_waves]
         fd = np.array(fd)
+        # Re(F_D e^{-i ω_e t}) = Re F_D cos ω_e t + Im F_D sin ω_e t
+        fd_re, fd_im = np.ascontiguousarray(fd.real), np.ascontiguousarray(fd.imag)
+        diffracting = bool(np.any(fd != 0))
         we_run = np.array([w.encounter_frequency(self.speed) if w is not None else 0.0 for w in run_waves])
+        we_col = we_run[:, None]
         rows = self._wave_rows(run_waves)
+        damper = RollDampingBatch(dampers)
 
         q = np.zeros((nb, 6))
         v = np.zeros((nb, 6))
@@ -392,31 +398,41 @@ class HullSimulator:
         capsized = np.zeros(nb, bool)
         capsize_t = np.full(nb, np.nan)
         alive = np.ones(nb, bool)
+        full = act.size == 6
+        qf_buf, vf_buf = np.zeros((nb, 6)), np.zeros((nb, 6))
+        BaT, CaT, MinvT = np.ascontiguousarray(Ba.T), np.ascontiguousarray(Ca.T), np.ascontiguousarray(Minv.T)
 
         def accel(t, qa, va, mu):
-            qf = np.zeros((nb, 6))
-            qf[:, act] = qa
-            vf = np.zeros((nb, 6))
-            vf[:, act] = va
-            F = np.zeros((nb, 6))
-            F[:] = self._hydro(qf, t, rows)
-            F += self._ramp(t) * np.real(fd * np.exp(-1j * we_run * t)[:, None])
-            F[:, 3] -= self._roll_damping(dampers, qf[:, 3], vf[:, 3])
-            Fa = F[:, act] - va @ Ba.T - qa @ Ca.T
+            if full:
+                qf, vf = qa, va
+            else:
+                qf_buf[:, act] = qa
+                vf_buf[:, act] = va
+                qf, vf = qf_buf, vf_buf
+            F = self._hydro(qf, t, rows)
+            if diffracting:
+                F += self._ramp(t) * (fd_re * np.cos(we_col * t) + fd_im * np.sin(we_col * t))
+            F[:, 3] -= damper.moment(qf[:, 3], vf[:, 3])
+            Fa = F if full else F[:, act]
+            Fa -= va @ BaT
+            Fa -= qa @ CaT
             if mu is not None:
-                Fa = Fa - mu[:, act]
-            return Fa @ Minv.T
+                Fa -= mu if full else mu[:, act]
+            return Fa @ MinvT
 
         qa, va = q[:, act].copy(), v[:, act].copy()
+        roll_i = int(np.flatnonzero(act == 3)[0])
         mu_prev = None
         for step in range(n_steps):
             t = step * dt
             mu = mu_half = mu_end = None
             if memory is not None:
-                vf = np.zeros((nb, 6))
-                vf[:, act] = va
-                qf = np.zeros((nb, 6))
-                qf[:, act] = qa
+                if full:
+                    vf, qf = va, qa
+                else:
+                    vf, qf = np.zeros((nb, 6)), np.zeros((nb, 6))
+                    vf[:, act] = va
+                    qf[:, act] = qa
                 memory.push(vf, qf if self.speed > 0 else None)
                 mu = memory.force()
                 # the stages at t + dt/2 and t + dt take mu linearly extrapolated from the last two
@@ -427,7 +443,6 @@ class HullSimulator:
                 mu_half, mu_end = mu + 0.5 * dmu, mu + dmu
             stage_t, stage_mu = (t, t + 0.5 * dt, t + dt), (mu, mu_half, mu_end)
             qn, vn = rk4_step(lambda x, v, s: accel(stage_t[s], x, v, stage_mu[s]), qa, va, dt)
-            roll_i = int(np.flatnonzero(act == 3)[0])
             bad = ~np.all(np.isfinite(qn), axis=1) | (np.abs(qn[:, roll_i]) >= self.capsize_angle)
             newly = bad & alive
             if newly.any():
@@ -501,23 +516,27 @@ class HullSimulator:
         return 0.5 * (1.0 - math.cos(math.pi * t / self.ramp_s))
 
     def _wave_rows(self, run_waves) -> dict | None:
-        """Per-run wave parameters as (batch, 1) arrays (None when every run is in calm water)."""
+        """Per-run wave parameters as (batch, 1) arrays (None when every run is in calm water).
+
+        ``amplitude``, ``k``, ``heading``, ``omega_e``, ``phase``, ``kc = k cos β``, ``ks = k sin β``;
+        for :meth:`_hydro` the same as contiguous (batch,) arrays, named with a suffix 1 (``a1`` the
+        amplitude, ``k1``, ``kc1``, ``ks1``, ``we1``, ``ph1``).
+        """
         waving = [w is not None and w.height_m > 0 for w in run_waves]
         if not any(waving):
             return None
         ref = next(w for w, on in zip(run_waves, waving) if on)
         rows = [w if on else ref for w, on in zip(run_waves, waving)]
         col = lambda v: np.asarray(v, float)[:, None]  # noqa: E731
-        return {"amplitude": col([w.amplitude_m if on else 0.0 for w, on in zip(rows, waving)]),
-                "k": col([w.k for w in rows]), "heading": col([w.heading_rad for w in rows]),
-                "omega_e": col([w.encounter_frequency(self.speed) for w in rows]),
-                "phase": col([w.phase_rad for w in rows])}
-
-    @staticmethod
-    def _roll_damping(dampers, phi, dphi):
-        if all(d is dampers[0] for d in dampers):
-            return dampers[0].moment(phi, dphi)
-        return np.array([d.moment(phi[i:i + 1], dphi[i:i + 1])[0] for i, d in enumerate(dampers)])
+        k = col([w.k for w in rows])
+        beta = col([w.heading_rad for w in rows])
+        out = {"amplitude": col([w.amplitude_m if on else 0.0 for w, on in zip(rows, waving)]),
+                "k": k, "heading": beta, "omega_e": col([w.encounter_frequency(self.speed) for w in rows]),
+                "phase": col([w.phase_rad for w in rows]), "kc": k * np.cos(beta), "ks": k * np.sin(beta),
+                "k1": np.ascontiguousarray(k[:, 0])}
+        flat = {name + "1": np.ascontiguousarray(out[key][:, 0]) for name, key in
+                (("a", "amplitude"), ("kc", "kc"), ("ks", "ks"), ("we", "omega_e"), ("ph", "phase"))}
+        return out | flat
 
 
 class GZSimulator:
@@ -560,6 +579,8 @@ class GZSimulator:
         self.g = float(ship.g_m_s2)
         self.x_ref = 0.5 * float(ship.lpp_m)
         self._tables: dict[tuple, np.ndarray] = {}
+        #: step with the compiled loop when numba is present (False: the NumPy reference loop)
+        self.compiled = True
 
     def table(self, wave: RegularWave | None) -> np.ndarray:
         """GZ [m] over (crest position, heel ≥ 0): (n_crest, n_heel); calm water: (1, n_heel)."""
@@ -642,12 +663,14 @@ class GZSimulator:
         phase = wave.phase_rad if waving else 0.0
         mg = self.mass * self.g
 
+        damper = RollDampingBatch(dampers)
+
         def crest(t):  # crest position from the AP [m]: k_tr X sign - ω_e t + ε = 0
             return self.x_ref + sign * (we * t - phase) / k_tr
 
         def acc(t, phi, dphi):
             m = mg * self.gz(phi, np.full_like(phi, crest(t)), tab, lam) if waving else mg * self.gz(phi, phi, tab, lam)
-            return -(b44 * dphi + HullSimulator._roll_damping(dampers, phi, dphi) + m) / inertia
+            return -(b44 * dphi + damper.moment(phi, dphi) + m) / inertia
 
         phi, dphi = r0.copy(), np.zeros(nb)
         n_out = n_steps // stride + 1
@@ -655,6 +678,14 @@ class GZSimulator:
         traj[0, :, 3] = phi
         capsized = np.zeros(nb, bool)
         capsize_t = np.full(nb, np.nan)
+        compiled = damper.compiled_parameters() if gz_loop.available() and self.compiled else None
+        if compiled is not None:   # the same loop in machine code (rollkit.dynamics.gz_loop)
+            roll, capsized, capsize_t = gz_loop.gz_loop(
+                r0, n_steps, stride, dt, tab, float(self.heel[1] - self.heel[0]),
+                (self.x_ref, lam, sign, k_tr, we, phase) if waving else None, mg, b44, inertia,
+                self.capsize_angle, compiled, n_out)
+            traj[:, :, 3] = roll
+            n_steps = 0
         for step in range(n_steps):
             t = step * dt
             stage_t = (t, t + 0.5 * dt, t + dt)

@@ -130,6 +130,7 @@ wave (Froude–Krylov only: diffraction and radiation are elsewhere).
 
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass
 from math import factorial
@@ -143,7 +144,7 @@ from rollkit.hydrostatics.static import _lpp, _sections
 if TYPE_CHECKING:  # pragma: no cover
     from rollkit.ship import Ship
 
-__all__ = ["HullPressure", "PressureForces", "exp_moments", "station_wave"]
+__all__ = ["HullPressure", "PressureForces", "exp_moments", "ship_station_wave", "station_wave"]
 
 RHO_SEA = 1025.0   # [kg/m³]
 G_STD = 9.81       # [m/s²]
@@ -496,6 +497,49 @@ def station_wave(x_earth_m: np.ndarray, y_earth_m: np.ndarray, time_s: np.ndarra
     return a * np.cos(ph), -a * k * np.cos(beta - np.asarray(yaw_rad, float)) * np.sin(ph)
 
 
+
+def _ship_wave_py(surge, sway, yaw, dx, arm, t, amplitude, kc, ks, omega_e, phase, zeta, zx):  # pragma: no cover
+    """Loop form of :func:`ship_station_wave` (compiled with numba)."""
+    for b in range(surge.size):
+        c, sn = math.cos(yaw[b]), math.sin(yaw[b])
+        a = amplitude[b]
+        slope = -a * (kc[b] * c + ks[b] * sn)
+        p0 = phase[b] - omega_e[b] * t
+        for s in range(dx.size):
+            ph = kc[b] * (surge[b] + dx[s]) + ks[b] * (sway[b] + arm[s] * yaw[b]) + p0
+            zeta[b, s] = a * math.cos(ph)
+            zx[b, s] = slope * math.sin(ph)
+
+
+_ship_wave = None if _kernel is None else _numba.njit(cache=True, nogil=True)(_ship_wave_py)
+
+
+def ship_station_wave(surge_m: np.ndarray, sway_m: np.ndarray, yaw_rad: np.ndarray, dx_m: np.ndarray,
+                      arm_m: np.ndarray, time_s: float, amplitude_m: np.ndarray, kc: np.ndarray, ks: np.ndarray,
+                      omega_e_rad_s: np.ndarray, phase_rad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`station_wave` at the stations of a batch of ships, for a time-stepping loop.
+
+    The stations of run ``b`` stand at ``X = surge_b + dx``, ``Y = sway_b + arm ψ_b`` (first order
+    in yaw; ``dx`` from the earth origin, ``arm`` from G); ``kc = k cos β``, ``ks = k sin β``.
+    Returns ``ζ = ζa cos(kc X + ks Y - ω_e t + ε)`` and ``ζ_x = -ζa (kc cos ψ + ks sin ψ)
+    sin(...)``, each ``(batch, n_stations)`` — :func:`station_wave`'s values (tests), compiled
+    with numba when available. Every argument but ``time_s`` is a 1-D float array (per run, or
+    per station for ``dx_m`` and ``arm_m``).
+    """
+    nb, ns = surge_m.size, dx_m.size
+    if _ship_wave is None:
+        X = surge_m[:, None] + dx_m[None, :]
+        Y = sway_m[:, None] + arm_m[None, :] * yaw_rad[:, None]
+        ph = kc[:, None] * X + ks[:, None] * Y + (phase_rad - omega_e_rad_s * time_s)[:, None]
+        a = amplitude_m[:, None]
+        slope = -a * (kc * np.cos(yaw_rad) + ks * np.sin(yaw_rad))[:, None]
+        return a * np.cos(ph), slope * np.sin(ph)
+    zeta, zx = np.empty((nb, ns)), np.empty((nb, ns))
+    _ship_wave(surge_m, sway_m, yaw_rad, dx_m, arm_m, float(time_s), amplitude_m, kc, ks, omega_e_rad_s,
+               phase_rad, zeta, zx)
+    return zeta, zx
+
+
 @dataclass(frozen=True)
 class PressureForces:
     """Pressure forces on the hull for a batch of poses (gravity not included).
@@ -622,6 +666,10 @@ class HullPressure:
         self._depth = float(sec.z_max - sec.z_min)
         self._eps2 = (1e-9 * max(self._depth, 1.0)) ** 2
         self._zero_cache: dict[tuple, np.ndarray] = {}
+        self._buffers: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self._rg = float(self.rho * self.g)
+        self._kg_f, self._eps2_f = float(self.kg), float(self._eps2)
+        self._d_g = None if self.draft is None else float(self.draft + self.pitch0 * (self.lcg - self.x_ref))
         self._ys = np.ascontiguousarray(yy, dtype=float)      # (S, M+1): the compiled kernel's layout
         self._zs = np.ascontiguousarray(zz, dtype=float)
         self._wx = self.weights * (self.x - self.lcg)       # pitch arm weights
@@ -949,6 +997,54 @@ class HullPressure:
                 station["i2"] = st[4]
         return PressureForces(fx=res[0], fz=res[1], mx=res[2], my=res[3], mz=res[4], volume=tot[5],
                               station=station)
+
+    def forces_array(self, heave_m: np.ndarray, roll_rad: np.ndarray, pitch_rad: np.ndarray,
+                     zeta_m: np.ndarray | None = None, zeta_x: np.ndarray | None = None,
+                     k_rad_m: np.ndarray | None = None, *, stretching: str = "wheeler", smith: bool = True,
+                     tilt_arm: bool = True) -> np.ndarray:
+        """:meth:`forces` for a time-stepping loop: ``(fx, fz, mx, my, mz)`` as one ``(5, batch)`` array.
+
+        The same integrals, without the argument checks and the :class:`PressureForces`
+        wrapping (tens of microseconds per call, which a 6-DOF step pays four times): the
+        caller passes float arrays of the documented shapes — ``heave_m, roll_rad, pitch_rad``
+        ``(batch,)`` (``pitch_rad`` contiguous), ``zeta_m, zeta_x`` ``(batch, n_stations)``
+        contiguous or None, ``k_rad_m`` ``(batch,)`` contiguous, > 0 — and ``|roll| < π/2``. Without numba this is :meth:`forces`. A
+        non-finite result still raises (as :meth:`forces`).
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(5, batch)``: ``fx, fz`` [N], ``mx, my, mz`` [N m] about G (gravity not included).
+        """
+        if not _FAST or self.draft is None:
+            f = self.forces(heave_m, roll_rad, pitch_rad, zeta_m, zeta_x, 0.0 if k_rad_m is None else k_rad_m,
+                            stretching=stretching, smith=smith, tilt_arm=tilt_arm)
+            return np.stack([f.fx, f.fz, f.mx, f.my, f.mz])
+        nb = heave_m.shape[0]
+        cphi, sphi = np.cos(roll_rad), np.sin(roll_rad)
+        w = pitch_rad[:, None] * self._xr
+        w += (self.kg * cphi + (self._d_g - self.kg) - heave_m + pitch_rad * (self.x_ref - self.lcg))[:, None]
+        use_exp = bool(smith) and zeta_m is not None and k_rad_m is not None
+        if zeta_m is not None:
+            w += zeta_m
+        bufs = self._buffers.get(nb)
+        if bufs is None:
+            if len(self._buffers) > 8:
+                self._buffers.clear()
+            bufs = self._buffers[nb] = (np.empty((10, nb, self.n_stations)), np.empty((6, nb)))
+        st, tot = bufs
+        surge = zeta_x is not None
+        _kernel(self._ys, self._zs, cphi, sphi, w, k_rad_m if use_exp else self._kzero(nb),
+                zeta_m if use_exp else w, zeta_x if surge else w, pitch_rad, self.weights, self._wx, self._xg,
+                self._kg_f, self._eps2_f, _COEF_FAST, _C_TERMS, _EINV, use_exp, use_exp and stretching == "none",
+                surge, bool(tilt_arm), st, tot)
+        res = tot[:5] * self._rg
+        if not np.isfinite(res).all():
+            self._raise_nonfinite(heave_m, roll_rad, pitch_rad, zeta_m, zeta_x)
+        return res
+
+    def _kzero(self, nb: int) -> np.ndarray:
+        return self._zeros((nb,))
 
     # ------------------------------------------------------------------ helpers
     @staticmethod
