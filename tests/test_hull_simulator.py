@@ -226,13 +226,12 @@ def test_decay_consistency_period(decay_case):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason=(
-    "physical/model, pending the lead: on the 3dof/6dof rungs the hull's heel-induced heave and trim "
-    "oscillate at 2 omega and radiate (roll-pitch coupling alone adds nu ~ 4e-4 1/s at 5 deg, more than "
-    "strip theory's B44/2I = 3.3e-4); the 1-DOF gz rung gives the records back (-2..-4 %). Measured "
-    "6dof: +10 % at 5 deg to +22 % at 15 deg (kxx 9.105 m, station keeping 5 % critical)"))
 def test_decay_consistency_damping(decay_case):
-    """The 6-DOF decay refitted gives the records' nu_e(A) within 10 % at 5-15 deg (issue 11 §2)."""
+    """The 6-DOF decay refitted gives the records' nu_e(A) within 10 % at 5-15 deg (issue 11 §2).
+
+    The decay damping added is the records' less the rung's own free-decay damping
+    (``decay_radiation="rung"``): subtracting only strip theory's B44 gave +10 % at 5 deg to +22 %
+    at 15 deg, the heel-induced heave and trim radiating at 2 omega counted twice."""
     _, _, nu_err, _, _ = decay_case
     assert np.all(np.abs(nu_err) < 0.10), nu_err
 
@@ -259,6 +258,42 @@ def test_decay_consistency_gz_rung(c11, rad):
     print(f"\ndecay consistency gz: nu_e error {np.round(err, 4)}, T {2 * math.pi / refit.omega0:.3f} s")
     # counted twice, nu would be high by B44/(2 I) = 3.3e-4 1/s, 15 % of the records' nu at 5 deg
     assert np.all(np.abs(err) < 0.10), err
+
+
+@pytest.mark.slow
+def test_decay_consistency_3dof_rung(c11, rad):
+    """The 3dof rung (sway held) with the records' damping gives them back within 10 % at 5-15 deg."""
+    from rollkit.analysis import decay
+    from rollkit.core import io
+    from rollkit.dynamics.ladder import simulate_ship
+
+    fit = decay.fit_decay([io.read_record(p) for p in DECAY_RECORDS])
+    out = simulate_ship(c11, rung="3dof", roll_damping="decay", coefficients=dict(fit.damping.coef, omega=fit.omega0),
+                        radiation_model=rad, duration_s=600.0, roll0_rad=math.radians(17.0))
+    rec = xr.Dataset({"roll": ("time", out["roll"].values[0], {"units": "rad"})},
+                     coords={"time": ("time", out["time"].values, {"units": "s"})})
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        refit = decay.fit_decay([rec], model=fit.damping.model)
+    A = np.radians([5.0, 7.5, 10.0, 12.5, 15.0])
+    err = refit.damping.nu_e(A) / fit.damping.nu_e(A) - 1
+    print(f"\ndecay consistency 3dof: nu_e error {np.round(err, 4)}")
+    assert np.all(np.abs(err) < 0.10), err
+
+
+def test_free_decay_damping_of_the_gz_rung_is_its_radiation_damping(c11, rad):
+    """The gz rung's only damping is strip theory's linear B44 at its roll frequency: the free-decay
+    estimator (extrema decrement) must find nu = B44 / (2 (I_xx + A44)) at small heels."""
+    from rollkit.dynamics.ladder import free_decay_damping
+
+    g = GZSimulator(c11, radiation_model=rad)
+    omega = g.roll_frequency(None)
+    a44, b44 = rad.constant_coefficients(omega)
+    nu_true = b44[3, 3] / (2 * (c11.roll_inertia_kg_m2 + a44[3, 3]))
+    a, nu, coef = free_decay_damping(g, heels_rad=np.radians([2.0, 4.0, 6.0]), periods=6)
+    assert a.size >= 12 and np.all(np.degrees(a) < 6.1)
+    np.testing.assert_allclose(nu, nu_true, rtol=0.05)
+    np.testing.assert_allclose(np.polyval(coef, math.radians(3.0)), nu_true, rtol=0.05)
 
 
 # ----------------------------------------------------------------------------- quasi-static

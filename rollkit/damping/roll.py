@@ -7,10 +7,14 @@ damping. What is added on top:
     nothing.
 ``decay`` / a coefficient file
     the decay fit's ``ν, α, β`` (per unit *total* roll inertia, the symbols of DESIGN.md)
-    measure the total roll damping, radiation included. Only the part the radiation model
-    does not already give is added: ``ν_x = ν - B44(ω_d) / (2 (I_xx + A44(ω_d)))`` with strip
-    theory's roll radiation damping and added inertia about G at the decay frequency ω_d; α and
-    β are viscous and kept. The moment is ``-(I_xx + A44(ω_d)) (2 ν_x φ' + α φ'|φ'| + β φ'³)``.
+    measure the total roll damping, radiation included. Only the part the rung does not
+    already give is added. By default that part is the rung's own free-decay damping
+    (:func:`rollkit.dynamics.ladder.decay_roll_damping`, a ``table`` of ``ν_e(A)``:
+    :func:`table_roll_damping`); the simpler split here, :func:`coefficient_roll_damping`, is
+    ``ν_x = ν - B44(ω_d) / (2 (I_xx + A44(ω_d)))`` with strip theory's roll radiation damping and
+    added inertia about G at the decay frequency ω_d, α and β kept, the moment
+    ``-(I_xx + A44(ω_d)) (2 ν_x φ' + α φ'|φ'| + β φ'³)`` — exact for the 1-DOF gz rung, short by
+    the heave/pitch radiation at 2ω on the 3dof/6dof rungs.
 ``ikeda``
     Ikeda's component method without its wave component (friction, eddy, lift, bilge keel:
     :func:`rollkit.damping.ikeda.ship.ikeda_ship`), ``B44_visc(A, ω) = B44_total - B44_wave``,

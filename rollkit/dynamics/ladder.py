@@ -4,6 +4,24 @@
 (:func:`roll_damping_for`) and the rung's simulator, and runs a batch. ``blended`` runs the
 paper's iteration (:func:`rollkit.damping.models.blend_damping`): Ikeda's viscous damping
 linearised at an amplitude, simulated, and the amplitude updated until the two agree.
+
+Decay damping on a rung
+-----------------------
+A decay fit measures the *total* roll damping ``ν_e(A)`` of the ship, radiation included. The
+rung adds only what it does not already give. Two ways (``decay_radiation``):
+
+``"rung"`` (default)
+    the rung's own free decay: the rung is released from several heels in calm water with no
+    viscous damping, ``ν_free(A)`` is read from the decrement of successive extrema
+    (:func:`free_decay_damping`), and the viscous part is the table
+    ``ν_v(A) = max(ν_rec(A) - ν_free(A), 0)`` at the decay frequency. On the 3dof/6dof rungs the
+    heel-induced heave and trim oscillate at 2ω and radiate: at 5° this adds ≈ 4e-4 1/s, more
+    than strip theory's ``B44/2I``, and subtracting only ``B44`` counted it twice (+10 … +22 %
+    on the refitted ``ν_e`` at 5–15°).
+``"strip"``
+    strip theory's roll radiation damping at the decay frequency, ``ν - B44(ω_d)/(2 I)``,
+    α and β kept (:func:`rollkit.damping.roll.coefficient_roll_damping`): exact on the gz rung,
+    which has no heave/pitch to radiate.
 """
 
 from __future__ import annotations
@@ -14,14 +32,24 @@ from collections.abc import Callable
 import numpy as np
 import xarray as xr
 
-from rollkit.damping.roll import ViscousRollDamping, coefficient_roll_damping, ikeda_roll_damping, roll_inertia
+from rollkit.core.signals import find_extrema
+from rollkit.damping.models import nu_equivalent
+from rollkit.damping.roll import (ViscousRollDamping, coefficient_roll_damping, ikeda_roll_damping, roll_inertia,
+                                  table_roll_damping)
 from rollkit.dynamics.hull import GZSimulator, HullSimulator, RegularWave
 from rollkit.hydrodynamics.retardation import RadiationModel
 from rollkit.ship import Ship
 
-__all__ = ["DAMPING_KINDS", "response_frequency", "roll_damping_for", "simulate_ship"]
+__all__ = ["DAMPING_KINDS", "DECAY_RADIATION", "free_decay_damping", "response_frequency", "roll_damping_for",
+           "simulate_ship"]
 
 DAMPING_KINDS = ("none", "ikeda", "blended", "decay", "coefficients")
+DECAY_RADIATION = ("rung", "strip")
+#: release heels [deg] and length [roll periods] of the rung's own free decays
+FREE_DECAY_HEELS_DEG = (3.0, 6.0, 10.0, 15.0, 20.0, 26.0)
+FREE_DECAY_PERIODS = 8
+#: amplitude grid [rad] of the viscous decay-damping table
+DECAY_TABLE_RAD = np.radians(np.arange(0.0, 60.5, 0.5))
 
 
 def response_frequency(ship: Ship, radiation: RadiationModel, wave: RegularWave | None, speed_m_s: float) -> float:
@@ -39,8 +67,93 @@ def response_frequency(ship: Ship, radiation: RadiationModel, wave: RegularWave 
     return omega
 
 
+def free_decay_damping(simulator: "GZSimulator | HullSimulator", heels_rad: np.ndarray | None = None,
+                       periods: int = FREE_DECAY_PERIODS) -> tuple[np.ndarray, np.ndarray]:
+    """The damping a rung gives by itself: ``ν_free(A)`` from its free decays in calm water.
+
+    The rung (with no viscous roll damping) is released at rest from each heel of
+    ``heels_rad`` (default :data:`FREE_DECAY_HEELS_DEG`) and run for ``periods`` roll periods
+    in one batch. For each pair of extrema of one sign ``η_k, η_{k+2}`` (a cycle apart;
+    :func:`rollkit.core.signals.find_extrema`) the logarithmic decrement gives
+    ``ν_e = ln(|η_k| / |η_{k+2}|) / (t_{k+2} - t_k)`` at ``A = sqrt(|η_k η_{k+2}|)`` (full cycles:
+    a small mean heel cancels); the first two half cycles (the start-up of the coupled heave
+    and pitch) and the last extremum (perhaps cut by the end of the run) are left out. A quadratic
+    ``ν_free(A) = c0 + c1 A + c2 A²`` fitted to all pairs by least squares smooths the points.
+
+    Returns
+    -------
+    amplitude_rad, nu_points, coef : numpy.ndarray
+        The pairs' amplitudes [rad], their decrement damping [1/s], and the quadratic's
+        coefficients (highest power first, :func:`numpy.polyval`).
+    """
+    heels = np.radians(FREE_DECAY_HEELS_DEG) if heels_rad is None else np.asarray(heels_rad, float)
+    none = ViscousRollDamping()
+    if isinstance(simulator, HullSimulator):
+        period = 2 * math.pi / simulator.natural_frequencies()["roll"]
+    else:
+        period = 2 * math.pi / simulator.roll_frequency(None)
+    ds = simulator.simulate(None, duration_s=periods * period, roll0_rad=heels, roll_damping=[none] * heels.size,
+                            analyse=False, sample_dt_s=min(0.1, period / 100))
+    t = ds["time"].values
+    amps, nus = [], []
+    for i in range(heels.size):
+        roll = ds["roll"].values[i]
+        if bool(ds["capsized"].values[i]):
+            continue
+        # about the upright equilibrium (the hull is symmetric; a mean taken over a decaying
+        # record is not zero and would alternate the half-cycle decrements)
+        te, eta = find_extrema(t, roll, 0.05 * float(heels[i]), period)
+        te, eta = te[2:-1], np.abs(eta[2:-1])   # the last one may be cut by the record's end
+        ok = (eta[:-2] > 0) & (eta[2:] > 0)
+        amps.append(np.sqrt(eta[:-2] * eta[2:])[ok])
+        nus.append((np.log(eta[:-2] / eta[2:]) / (te[2:] - te[:-2]))[ok])
+    if not amps or sum(a.size for a in amps) < 4:
+        raise ValueError("free decay of the rung: too few roll extrema to measure its own damping")
+    a, nu = np.concatenate(amps), np.concatenate(nus)
+    coef = np.polyfit(a, nu, 2)
+    return a, np.polyval(coef, a), coef
+
+
+def decay_roll_damping(coefficients: dict, simulator: "GZSimulator | HullSimulator", *, label: str = "decay",
+                       decay_radiation: str = "rung") -> ViscousRollDamping:
+    """The decay fit's damping less what the rung gives by itself (module docstring).
+
+    Parameters
+    ----------
+    coefficients : dict
+        ``nu``, ``alpha``, ``beta`` per unit total roll inertia (the decay fit's symbols),
+        ``omega`` the decay frequency [rad/s], optional ``includes_radiation`` (default True:
+        the coefficients are the total damping, as a decay fit measures it).
+    simulator : GZSimulator or HullSimulator
+        The rung the damping is for (its radiation model and ship are used).
+    decay_radiation : {"rung", "strip"}
+        How the part the rung already gives is found (module docstring).
+    """
+    if decay_radiation not in DECAY_RADIATION:
+        raise ValueError(f"decay_radiation must be one of {', '.join(DECAY_RADIATION)}, got {decay_radiation!r}")
+    c = coefficients
+    nu, alpha, beta = (float(c.get(k, 0.0)) for k in ("nu", "alpha", "beta"))
+    omega_d = float(c["omega"])
+    ship, rad = simulator.ship, simulator.rad
+    if decay_radiation == "strip" or not bool(c.get("includes_radiation", True)):
+        return coefficient_roll_damping(nu, alpha, beta, omega_d, ship, rad, label=label,
+                                        includes_radiation=bool(c.get("includes_radiation", True)))
+    _, _, coef = free_decay_damping(simulator)
+    A = DECAY_TABLE_RAD
+    rec = nu_equivalent(A, omega_d, nu, alpha, beta)
+    free = np.polyval(coef, A)
+    visc = np.maximum(rec - free, 0.0)
+    inertia, _ = roll_inertia(ship, rad, omega_d)
+    a5 = math.radians(5.0)
+    return table_roll_damping(A, visc, omega_d, inertia,
+                              label=(f"{label} (records less the rung's own free-decay damping: "
+                                     f"{float(nu_equivalent(a5, omega_d, nu, alpha, beta)):.4g} - "
+                                     f"{float(np.polyval(coef, a5)):.4g} 1/s at 5 deg)"))
+
+
 def roll_damping_for(kind: str, ship: Ship, radiation: RadiationModel, *, omega: float, speed_m_s: float = 0.0,
-                     coefficients: dict | None = None) -> ViscousRollDamping:
+                     coefficients: dict | None = None, simulator: "GZSimulator | HullSimulator | None" = None,
+                     decay_radiation: str = "rung") -> ViscousRollDamping:
     """The viscous roll damping of a named kind (see :mod:`rollkit.damping.roll`).
 
     Parameters
@@ -52,14 +165,23 @@ def roll_damping_for(kind: str, ship: Ship, radiation: RadiationModel, *, omega:
     coefficients : dict, optional
         For ``decay``/``coefficients``: ``nu``, ``alpha``, ``beta`` per unit total roll inertia,
         ``omega`` the decay frequency [rad/s], optional ``includes_radiation`` (default True).
+    simulator : GZSimulator or HullSimulator, optional
+        The rung the damping is for: needed by ``decay_radiation="rung"`` (without it the
+        strip-theory split is used).
+    decay_radiation : {"rung", "strip"}
+        :func:`decay_roll_damping`.
     """
     if kind == "none":
         return ViscousRollDamping()
     if kind in ("ikeda", "blended"):
         return ikeda_roll_damping(ship, radiation, omega, speed_m_s)
     if kind in ("decay", "coefficients"):
-        if not coefficients:
+        if not coefficients or "omega" not in coefficients:
             raise ValueError(f"roll damping {kind!r} needs coefficients nu, alpha, beta and omega")
+        if simulator is None:
+            decay_radiation = "strip"
+        if simulator is not None:
+            return decay_roll_damping(coefficients, simulator, label=kind, decay_radiation=decay_radiation)
         c = coefficients
         return coefficient_roll_damping(float(c.get("nu", 0.0)), float(c.get("alpha", 0.0)), float(c.get("beta", 0.0)),
                                         float(c["omega"]), ship, radiation, label=kind,
@@ -72,8 +194,11 @@ def simulate_ship(ship: Ship, *, rung: str = "6dof", radiation: str = "memory", 
                   duration_s: float = 1500.0, dt_s: float | None = None, roll0_rad: float = math.radians(2.0),
                   heave0_m: float = 0.0, pitch0_rad: float = 0.0, stretching: str = "wheeler", smith: bool = True,
                   radiation_model: RadiationModel | None = None, capsize_angle_rad: float | None = None,
-                  progress: Callable[[int, int], None] | None = None) -> xr.Dataset:
+                  progress: Callable[[int, int], None] | None = None, decay_radiation: str = "rung") -> xr.Dataset:
     """Simulate one run of the ship on a hull rung (see the module docstring).
+
+    ``decay_radiation`` chooses how decay (and coefficient-file) damping is split from what
+    the rung already gives (:func:`decay_roll_damping`).
 
     Returns
     -------
@@ -83,13 +208,15 @@ def simulate_ship(ship: Ship, *, rung: str = "6dof", radiation: str = "memory", 
     """
     rad = radiation_model if radiation_model is not None else RadiationModel.from_ship(ship, speed_m_s)
     omega = response_frequency(ship, rad, wave, speed_m_s)
-    damping = roll_damping_for(roll_damping, ship, rad, omega=omega, speed_m_s=speed_m_s, coefficients=coefficients)
     if rung == "gz":
-        sim = GZSimulator(ship, speed_m_s=speed_m_s, roll_damping=damping, radiation_model=rad, smith=smith,
+        sim = GZSimulator(ship, speed_m_s=speed_m_s, radiation_model=rad, smith=smith,
                           capsize_angle_rad=capsize_angle_rad)
     else:
-        sim = HullSimulator(ship, rung, speed_m_s=speed_m_s, radiation=radiation, roll_damping=damping,
-                            stretching=stretching, smith=smith, radiation_model=rad, capsize_angle_rad=capsize_angle_rad)
+        sim = HullSimulator(ship, rung, speed_m_s=speed_m_s, radiation=radiation, stretching=stretching, smith=smith,
+                            radiation_model=rad, capsize_angle_rad=capsize_angle_rad)
+    damping = roll_damping_for(roll_damping, ship, rad, omega=omega, speed_m_s=speed_m_s, coefficients=coefficients,
+                               simulator=sim, decay_radiation=decay_radiation)
+    sim.roll_damping = damping
     kw = dict(duration_s=duration_s, dt_s=dt_s, roll0_rad=roll0_rad)
     if rung != "gz":
         kw.update(heave0_m=heave0_m, pitch0_rad=pitch0_rad, progress=progress)
