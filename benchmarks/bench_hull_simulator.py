@@ -4,10 +4,11 @@ All on the reconstructed C11 at 0 kn in following seas with Ikeda's viscous roll
 (the paper's standard model), the radiation model built once (its build time is reported):
 
 * one 1500 s 6-DOF run in the Table 2 wave H = 8 m, λ = 262 m (≈ Lpp), default step; the
-  wall time is ``value`` (target 15 s). During that run :meth:`HullPressure.forces` (the
-  pressure integration over the instantaneous wetted hull), ``station_wave`` (the incident
-  wave at the stations) and the memory term (:meth:`RadiationMemory.push` + ``force``) are
-  timed with ``time.perf_counter`` wrappers: their shares of the run.
+  wall time is ``value`` (target 15 s). During that run :meth:`HullPressure.forces_array` (the
+  pressure integration over the instantaneous wetted hull), ``ship_station_wave`` (the incident
+  wave at the stations), the viscous roll damping (:meth:`RollDampingBatch.moment`) and the
+  memory term (:meth:`RadiationMemory.push` + ``force``) are timed with ``time.perf_counter``
+  wrappers: their shares of the run (the wrappers add a few per cent).
 * the eight Table 2 runs (tests 309-316: λ/Lpp 0.8-1.4, H 6 and 8 m, 0 kn) as one batch
   (``HullSimulator.simulate(waves=[...])``, one damping per run at its ω_e/2), 1500 s each
   (target 60 s);
@@ -78,6 +79,7 @@ def run() -> dict:
     from rollkit.dynamics.hull import GZSimulator, HullSimulator, RegularWave
     from rollkit.dynamics.ladder import response_frequency, roll_damping_for
     from rollkit.hydrodynamics.retardation import RadiationMemory, RadiationModel
+    from rollkit.damping.roll import RollDampingBatch
     from rollkit.hydrostatics.pressure import HullPressure
     from rollkit.ship import load_ship
 
@@ -96,7 +98,8 @@ def run() -> dict:
     # --- one 6-DOF run, with the pressure integration and the memory term timed
     sim6 = HullSimulator(ship, "6dof", roll_damping=damping(wave), radiation_model=rad)
     sim6.simulate(wave, duration_s=10.0)  # warm-up: diffraction, lag weights
-    with _Timer(HullPressure, "forces") as tp, _Timer(hull_mod, "station_wave") as tw, \
+    with _Timer(HullPressure, "forces_array") as tp, _Timer(hull_mod, "ship_station_wave") as tw, \
+            _Timer(RollDampingBatch, "moment") as td, \
             _Timer(RadiationMemory, "push") as tm1, _Timer(RadiationMemory, "force") as tm2:
         t0 = time.perf_counter()
         ds6 = sim6.simulate(wave, duration_s=DURATION_S)
@@ -106,7 +109,8 @@ def run() -> dict:
               "6dof_s_per_simulated_s": wall6 / DURATION_S, "6dof_real_time_factor": DURATION_S / wall6,
               "share_pressure_forces": tp.total / wall6, "pressure_forces_calls": tp.calls,
               "pressure_forces_us_per_call": 1e6 * tp.total / max(tp.calls, 1),
-              "share_station_wave": tw.total / wall6, "share_memory": (tm1.total + tm2.total) / wall6,
+              "share_station_wave": tw.total / wall6, "share_roll_damping": td.total / wall6,
+              "share_memory": (tm1.total + tm2.total) / wall6,
               "memory_us_per_step": 1e6 * (tm1.total + tm2.total) / max(tm1.calls, 1),
               "6dof_steady_roll_deg": math.degrees(float(ds6["steady_amplitude"][0])),
               "6dof_settled": bool(ds6["settled"][0]), "6dof_capsized": bool(ds6["capsized"][0]),
@@ -121,6 +125,9 @@ def run() -> dict:
     t0 = time.perf_counter()
     gz.table(wave)
     m["gz_table_s"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    gz.simulate(wave, duration_s=30.0)  # warm-up: numba compiles the loop once (cached on disk after)
+    m["gz_first_call_s"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     dsg = gz.simulate(wave, duration_s=DURATION_S)
     wall_gz = time.perf_counter() - t0
@@ -163,7 +170,7 @@ def run() -> dict:
                       for k, v in study.items())
     details = (f"6dof 1500 s in {wall6:.1f} s (target {TARGET_6DOF_S:g}; dt {m['6dof_dt_s']:.3f} s, "
                f"x{m['6dof_real_time_factor']:.0f} real time; pressure {100 * m['share_pressure_forces']:.0f} %, "
-               f"station_wave {100 * m['share_station_wave']:.0f} %, memory {100 * m['share_memory']:.0f} %); "
+               f"station_wave {100 * m['share_station_wave']:.0f} %, roll damping {100 * m['share_roll_damping']:.0f} %, memory {100 * m['share_memory']:.0f} %); "
                f"Table 2 batch of 8 in {wall_b:.1f} s (target {TARGET_BATCH_S:g}); gz x{m['gz_speedup_over_6dof']:.0f} "
                f"faster (target {TARGET_GZ_SPEEDUP:g}); s per simulated s: gz {m['gz_s_per_simulated_s']:.4f}, "
                f"3dof {m['3dof_s_per_simulated_s']:.4f}, 6dof {m['6dof_s_per_simulated_s']:.4f}; "

@@ -103,6 +103,14 @@ def test_roll_damping_batch_equals_each_moment():
         want = np.array([d.moment(phi[i:i + 1], dphi[i:i + 1])[0] for i, d in enumerate(dampers)])
         np.testing.assert_allclose(batch.moment(phi, dphi), want, rtol=1e-12, atol=1e-9)
     assert batch.compiled_parameters() is None   # the non-uniform table is not compiled
+    # uniform tables on different grids (Ikeda's 1-60 deg by 1, a decay table 0-60 by 0.5) stay fast
+    mixed = RollDampingBatch([dampers[0], table_roll_damping(np.radians(np.arange(0.0, 60.5, 0.5)),
+                                                             1e-3 + 0.01 * np.radians(np.arange(0.0, 60.5, 0.5)),
+                                                             0.27, 3.1e9, label="t2")])
+    assert mixed.compiled_parameters() is not None
+    phi2, dphi2 = np.radians([12.0, 33.3]), np.array([0.05, -0.2])
+    want = np.array([d.moment(phi2[i:i + 1], dphi2[i:i + 1])[0] for i, d in enumerate(mixed.dampers)])
+    np.testing.assert_allclose(mixed.moment(phi2, dphi2), want, rtol=1e-12)
 
 
 def test_roll_damping_batch_uniform_rows_compiled_and_numpy_agree():
@@ -137,12 +145,14 @@ def test_gz_compiled_loop_equals_numpy_loop(c11):
         pytest.skip("numba not available (ROLLKIT_NO_NUMBA or not installed): only the NumPy loop exists")
     rad = RadiationModel.from_ship(c11, 0.0, omega=np.linspace(0.1, 2.0, 40))
     wave = RegularWave(8.0, 262.0)
-    dampers = [_ikeda(0.24), ViscousRollDamping("polynomial", 3.0e9, 0.001, 0.0, 0.0), ViscousRollDamping()]
+    dampers = [_ikeda(0.24), ViscousRollDamping("polynomial", 3.0e9, 0.001, 0.0, 0.0), ViscousRollDamping(),
+               table_roll_damping(np.radians(np.arange(0.0, 60.5, 0.5)), 0.002 + 0.01 * np.radians(np.arange(0.0, 60.5, 0.5)),
+                                  0.24, 3.1e9, label="t")]
     g = GZSimulator(c11, radiation_model=rad, heel_step_deg=2.0, n_crest=24, capsize_angle_rad=math.radians(40))
     out = []
     for compiled in (True, False):
         g.compiled = compiled
-        r = g.simulate(wave, duration_s=400.0, roll0_rad=np.radians([10.0, 2.0, 39.0]), roll_damping=dampers,
+        r = g.simulate(wave, duration_s=400.0, roll0_rad=np.radians([10.0, 2.0, 39.0, 12.0]), roll_damping=dampers,
                        sample_dt_s=0.5)
         out.append(r)
     np.testing.assert_allclose(out[0]["roll"].values, out[1]["roll"].values, rtol=0, atol=1e-10)

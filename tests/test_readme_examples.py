@@ -11,6 +11,7 @@ repository. ``rollkit`` is the installed command's module (``python -m rollkit``
 from __future__ import annotations
 
 import json
+import os
 import re
 import shlex
 import subprocess
@@ -63,7 +64,9 @@ def workdir(tmp_path_factory) -> Path:
 
 
 def _run(command: str, cwd: Path) -> subprocess.CompletedProcess:
-    return subprocess.run(_shell(command), shell=True, cwd=cwd, capture_output=True, text=True, timeout=600)
+    # the strip-theory cache of the hull commands goes to the test's folder, not the user's ~/.cache
+    env = dict(os.environ, ROLLKIT_CACHE_DIR=str(cwd / ".cache"))
+    return subprocess.run(_shell(command), shell=True, cwd=cwd, capture_output=True, text=True, timeout=600, env=env)
 
 
 def _check_output(command: str, proc: subprocess.CompletedProcess) -> None:

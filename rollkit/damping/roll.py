@@ -185,10 +185,12 @@ class RollDampingBatch:
 
     A batch of runs (the eight Table 2 waves, each with its own Ikeda table at its ω_e/2) would
     otherwise call every run's damping separately at every stage. Polynomial rows are
-    ``I (2 ν φ' + α φ'|φ'| + β φ'³)``; tabulated rows (``ikeda``, ``table``) sharing one amplitude
-    grid are stacked into one :class:`rollkit.damping.models.TabulatedDamping` of ``(n_runs,
-    n_amplitudes)`` at each row's own frequency; anything else falls back to the row's own
-    :meth:`ViscousRollDamping.moment`. The result equals the rows' moments (tests).
+    ``I (2 ν φ' + α φ'|φ'| + β φ'³)``; tabulated rows (``ikeda`` at the row's frequency,
+    ``table``) on equally spaced amplitude grids (each row its own) are interpolated together
+    from one flat array, with the rules of :class:`rollkit.damping.models.TabulatedDamping`
+    (held below the grid, continued with the last non-negative slope above it); any other row
+    falls back to its own :meth:`ViscousRollDamping.moment`. The result equals the rows'
+    moments (tests).
 
     Parameters
     ----------
@@ -197,8 +199,6 @@ class RollDampingBatch:
     """
 
     def __init__(self, dampers) -> None:
-        from rollkit.damping.models import TabulatedDamping
-
         self.dampers = list(dampers)
         n = len(self.dampers)
         self.n = n
@@ -208,50 +208,43 @@ class RollDampingBatch:
         self._pn = np.array([self.dampers[i].nu for i in self._poly])
         self._pa = np.array([self.dampers[i].alpha for i in self._poly])
         self._pb = np.array([self.dampers[i].beta for i in self._poly])
-        tab_rows = np.flatnonzero((kinds == "ikeda") | (kinds == "table"))
-        curves, inert = [], []
-        for i in tab_rows:
+        tab, other, curves, inert = [], [], [], []
+        for i in np.flatnonzero((kinds == "ikeda") | (kinds == "table")):
             d = self.dampers[i]
-            if d.kind == "ikeda":
-                curves.append(d.ikeda.tabulated(d.frequency))
-                inert.append(d.ikeda.inertia_kg_m2)
+            curve = d.ikeda.tabulated(d.frequency) if d.kind == "ikeda" else d.ikeda
+            step = np.diff(curve.amplitude)
+            if curve.table.ndim == 1 and np.allclose(step, step[0], rtol=1e-9, atol=0.0):
+                tab.append(i)
+                curves.append(curve)
+                inert.append(d.ikeda.inertia_kg_m2 if d.kind == "ikeda" else d.inertia_kg_m2)
             else:
-                curves.append(d.ikeda)
-                inert.append(d.inertia_kg_m2)
-        grids = {c.amplitude.tobytes() for c in curves}
-        self._other = np.zeros(0, int)
-        self._uniform = None
-        if len(grids) <= 1 and all(c.table.ndim == 1 for c in curves):
-            self._tab = tab_rows
-            self._table = TabulatedDamping(curves[0].amplitude, np.stack([c.table for c in curves])) if curves else None
-            self._ti = np.asarray(inert, float)
-            self._tw = np.array([self.dampers[i].frequency for i in tab_rows], float)
-            if curves:
-                amp = curves[0].amplitude
-                step = np.diff(amp)
-                if np.allclose(step, step[0], rtol=1e-9, atol=0.0):
-                    # equally spaced amplitudes (Ikeda's 1-60 deg): the index by division, the rows
-                    # flattened; the same rules as TabulatedDamping.curve (held below the grid,
-                    # continued with the last non-negative slope above it)
-                    last, slope = self._table._tail
-                    self._uniform = (float(amp[0]), float(step[0]), amp.size, float(amp[-1]),
-                                     np.ascontiguousarray(self._table.table).ravel(),
-                                     np.arange(tab_rows.size) * amp.size, last, slope)
-        else:
-            self._tab = np.zeros(0, int)
-            self._other = tab_rows
+                other.append(i)
+        self._tab = np.array(tab, int)
+        self._other = np.array(other, int)
+        self._ti = np.asarray(inert, float)
+        self._tw = np.array([self.dampers[i].frequency for i in tab], float)
+        # per tabulated row: first amplitude, step, points, last amplitude, offset into flat
+        sizes = np.array([c.amplitude.size for c in curves], int)
+        self._a0 = np.array([c.amplitude[0] for c in curves], float)
+        self._da = np.array([c.amplitude[1] - c.amplitude[0] for c in curves], float)
+        self._na = sizes
+        self._alast = np.array([c.amplitude[-1] for c in curves], float)
+        self._off = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(int) if curves else np.zeros(0, int)
+        self._flat = np.concatenate([c.table for c in curves]) if curves else np.zeros(0)
+        self._last = np.array([c._tail[0] for c in curves], float)
+        self._slope = np.array([c._tail[1] for c in curves], float)
 
     def moment(self, phi: np.ndarray, dphi: np.ndarray) -> np.ndarray:
         """Damping moments [N m], shape ``(n_runs,)``, with the sign of the roll velocity."""
         out = np.zeros(self.n)
+        if _tab_moment is not None and self._tab.size == self.n:
+            _tab_moment(np.ascontiguousarray(phi, dtype=float), np.ascontiguousarray(dphi, dtype=float),
+                        self._tw, self._ti, self._a0, self._da, self._na, self._alast, self._off, self._flat,
+                        self._last, self._slope, out)
+            return out
         if self._poly.size:
             v = dphi[self._poly]
             out[self._poly] = self._pi * (2.0 * self._pn * v + self._pa * v * np.abs(v) + self._pb * v * v * v)
-        if self._uniform is not None and _tab_moment is not None and self._tab.size == self.n:
-            a0, da, n, a_last, flat, offset, last, slope = self._uniform
-            _tab_moment(np.ascontiguousarray(phi, dtype=float), np.ascontiguousarray(dphi, dtype=float),
-                        self._tw, self._ti, a0, da, n, a_last, flat, last, slope, out)
-            return out
         if self._tab.size:
             p, v = phi[self._tab], dphi[self._tab]
             a_inst = np.sqrt(p * p + (v / self._tw) ** 2)
@@ -264,61 +257,55 @@ class RollDampingBatch:
         """Per-run arrays for a compiled loop, or None when a row is not representable.
 
         ``kind`` (0 none, 1 polynomial, 2 tabulated), ``inertia``, ``nu``, ``alpha``, ``beta``,
-        ``omega`` (the tabulated rows' frequency), and the tabulated rows' equally spaced
-        grid ``a0``, ``da``, ``n``, ``a_last`` with ``flat`` (row r at ``r n … r n + n - 1``),
-        ``last``, ``slope`` (the continuation above the grid).
+        ``omega`` (the tabulated rows' frequency) and per run the equally spaced grid ``a0``,
+        ``da``, ``n``, ``a_last``, ``offset`` into ``flat``, ``last``, ``slope`` (the
+        continuation above the grid).
         """
-        if self._other.size or (self._tab.size and self._uniform is None):
+        if self._other.size:
             return None
         nb = self.n
         kind = np.zeros(nb, np.int64)
         inertia, nu, alpha, beta = (np.zeros(nb) for _ in range(4))
         omega, last, slope = np.ones(nb), np.zeros(nb), np.zeros(nb)
+        a0, da, a_last = np.zeros(nb), np.ones(nb), np.zeros(nb)
+        na, off = np.full(nb, 2, np.int64), np.zeros(nb, np.int64)
         kind[self._poly] = 1
         inertia[self._poly], nu[self._poly], alpha[self._poly], beta[self._poly] = self._pi, self._pn, self._pa, self._pb
-        a0, da, n, a_last = 0.0, 1.0, 2, 0.0
-        flat = np.zeros(2 * nb)
-        if self._tab.size:
-            a0, da, n, a_last, tflat, _, tlast, tslope = self._uniform
-            flat = np.zeros(nb * n)
-            for j, r in enumerate(self._tab):
-                flat[r * n:(r + 1) * n] = tflat[j * n:(j + 1) * n]
-            kind[self._tab] = 2
-            inertia[self._tab], omega[self._tab] = self._ti, self._tw
-            last[self._tab], slope[self._tab] = tlast, tslope
+        t = self._tab
+        kind[t] = 2
+        inertia[t], omega[t], last[t], slope[t] = self._ti, self._tw, self._last, self._slope
+        a0[t], da[t], a_last[t], na[t], off[t] = self._a0, self._da, self._alast, self._na, self._off
+        flat = self._flat if self._flat.size else np.zeros(2)
         return {"kind": kind, "inertia": inertia, "nu": nu, "alpha": alpha, "beta": beta, "omega": omega,
-                "a0": float(a0), "da": float(da), "n": int(n), "a_last": float(a_last), "flat": flat,
-                "last": np.ascontiguousarray(last, dtype=float), "slope": np.ascontiguousarray(slope, dtype=float)}
+                "a0": a0, "da": da, "n": na, "a_last": a_last, "offset": off, "flat": flat, "last": last,
+                "slope": slope}
 
     def _curve(self, a: np.ndarray) -> np.ndarray:
         """``ν_e`` of the tabulated rows at their amplitudes ``a`` [1/s]."""
-        if self._uniform is None:
-            return self._table.curve(a)
-        a0, da, n, a_last, flat, offset, last, slope = self._uniform
-        x = np.minimum(np.maximum((a - a0) / da, 0.0), n - 1.0)
-        i = np.minimum(x.astype(np.intp), n - 2)
+        x = np.minimum(np.maximum((a - self._a0) / self._da, 0.0), self._na - 1.0)
+        i = np.minimum(x.astype(np.intp), self._na - 2)
         u = x - i
-        i += offset
-        lo = flat[i]
-        nu = lo + u * (flat[i + 1] - lo)
-        return np.where(a > a_last, last + slope * (a - a_last), nu)
+        i += self._off
+        lo = self._flat[i]
+        nu = lo + u * (self._flat[i + 1] - lo)
+        return np.where(a > self._alast, self._last + self._slope * (a - self._alast), nu)
 
 
-def _tab_moment_py(phi, dphi, omega, inertia, a0, da, n, a_last, flat, last, slope, out):  # pragma: no cover
-    """Compiled :meth:`RollDampingBatch.moment` when every row is tabulated on one equally spaced
-    grid (row r's curve is ``flat[r n:(r + 1) n]``): ``I 2 ν_e(A_inst) φ'``, the rules of
-    :meth:`RollDampingBatch._curve`."""
+def _tab_moment_py(phi, dphi, omega, inertia, a0, da, n, a_last, offset, flat, last, slope, out):  # pragma: no cover
+    """Compiled :meth:`RollDampingBatch.moment` when every row is tabulated on an equally spaced
+    grid (row r's curve is ``flat[offset[r]:offset[r] + n[r]]``): ``I 2 ν_e(A_inst) φ'``, the rules
+    of :meth:`RollDampingBatch._curve`."""
     for r in range(phi.size):
         v = dphi[r]
         a = math.sqrt(phi[r] * phi[r] + (v / omega[r]) ** 2)
-        if a > a_last:
-            nu = last[r] + slope[r] * (a - a_last)
+        if a > a_last[r]:
+            nu = last[r] + slope[r] * (a - a_last[r])
         else:
-            x = min(max((a - a0) / da, 0.0), n - 1.0)
-            i = min(int(x), n - 2)
+            x = min(max((a - a0[r]) / da[r], 0.0), n[r] - 1.0)
+            i = min(int(x), n[r] - 2)
             u = x - i
-            lo = flat[r * n + i]
-            nu = lo + u * (flat[r * n + i + 1] - lo)
+            lo = flat[offset[r] + i]
+            nu = lo + u * (flat[offset[r] + i + 1] - lo)
         out[r] = inertia[r] * 2.0 * nu * v
 
 

@@ -8,10 +8,10 @@ import os
 
 import numpy as np
 
-from rollkit.geometry.c11 import C11, C11Particulars, c11_hull, solve_end_exponent
+from rollkit.geometry.c11 import C11, C11_FORM, C11Form, C11Particulars, c11_hull, solve_end_exponent
 from rollkit.geometry.hull import Hull
 
-__all__ = ["c11_loading", "write_c11_ship"]
+__all__ = ["c11_loading", "c11_variant", "write_c11_ship"]
 
 
 #: bilge keels of a typical size for a large containership (our assumption): 30 % Lpp long,
@@ -125,3 +125,45 @@ def write_c11_ship(directory: str | os.PathLike[str], p: C11Particulars = C11) -
     text = json.dumps(ship, indent=2) + "\n"
     _atomic_write(directory / "ship.json", lambda tmp: Path(tmp).write_text(text))
     return {**load, "n_end": n_end}
+
+
+def c11_variant(form: C11Form = C11_FORM, p: C11Particulars = C11, *, kxx_m: float | None = None,
+                bilge_keel_scale: float = 1.0, name: str | None = None):
+    """A variant of the reconstructed C11 as a :class:`rollkit.ship.Ship` in memory.
+
+    The hull is rebuilt with ``form`` (flare, bilge) and re-tuned to the displacement; the
+    loading gives the particulars' GM (``p.gm_m``) and, unless ``kxx_m`` is given, the kxx that
+    keeps ``p.t44_s`` (:func:`c11_loading`); ``kxx_m`` fixes the dry roll radius instead (the
+    period then moves). The bilge keels are the ship file's, their breadth times
+    ``bilge_keel_scale``. The defaults rebuild the committed ``data/c11`` ship (within the file's
+    rounding).
+
+    Parameters
+    ----------
+    form : C11Form, optional
+    p : C11Particulars, optional
+        Particulars (e.g. ``dataclasses.replace(C11, gm_m=1.993)``).
+    kxx_m : float, optional
+        Dry roll radius of gyration [m] (None: tuned for ``p.t44_s``).
+    bilge_keel_scale : float, optional
+        Bilge-keel breadth factor (0: none).
+    name : str, optional
+
+    Returns
+    -------
+    rollkit.ship.Ship
+    """
+    from rollkit.ship import BilgeKeels, Ship
+
+    if not (np.isfinite(bilge_keel_scale) and bilge_keel_scale >= 0):
+        raise ValueError(f"bilge_keel_scale must be >= 0, got {bilge_keel_scale!r}")
+    hull = c11_hull(p=p, form=form)
+    load = c11_loading(hull, p)
+    kxx = load["kxx_m"] if kxx_m is None else float(kxx_m)
+    if not (np.isfinite(kxx) and kxx > 0):
+        raise ValueError(f"kxx_m must be > 0 [m], got {kxx_m!r}")
+    keels = BilgeKeels(round(BILGE_KEEL_LENGTH_FRACTION * p.lpp_m, 2), BILGE_KEEL_BREADTH_M * bilge_keel_scale,
+                       round(BILGE_KEEL_X_FRACTION * p.lpp_m, 2))
+    return Ship(name=name or "C11 (reconstructed, variant)", hull=hull, lpp_m=p.lpp_m, draft_m=p.draft_m,
+                kg_m=load["kg_m"], kxx_m=kxx, kyy_m=KYY_FRACTION * p.lpp_m, kzz_m=KYY_FRACTION * p.lpp_m,
+                bilge_keels=keels, rho_kg_m3=p.rho_kg_m3, g_m_s2=9.81)

@@ -37,27 +37,28 @@ def _gz(phi, xc, tab, dheel, x_ref, lam):  # pragma: no cover - compiled
     return s * ((1.0 - v) * g0 + v * g1)
 
 
-def _damping(b, phi, v, kind, inertia, nu, alpha, beta, omega, a0, da, n, a_last, flat, last, slope):  # pragma: no cover
+def _damping(b, phi, v, kind, inertia, nu, alpha, beta, omega, a0, da, n, a_last, offset, flat, last,
+             slope):  # pragma: no cover - compiled
     k = kind[b]
     if k == 0:
         return 0.0
     if k == 1:
         return inertia[b] * (2.0 * nu[b] * v + alpha[b] * v * abs(v) + beta[b] * v * v * v)
     a = math.sqrt(phi * phi + (v / omega[b]) ** 2)
-    if a > a_last:
-        ne = last[b] + slope[b] * (a - a_last)
+    if a > a_last[b]:
+        ne = last[b] + slope[b] * (a - a_last[b])
     else:
-        x = min(max((a - a0) / da, 0.0), n - 1.0)
-        i = min(int(x), n - 2)
+        x = min(max((a - a0[b]) / da[b], 0.0), n[b] - 1.0)
+        i = min(int(x), n[b] - 2)
         u = x - i
-        lo = flat[b * n + i]
-        ne = lo + u * (flat[b * n + i + 1] - lo)
+        lo = flat[offset[b] + i]
+        ne = lo + u * (flat[offset[b] + i + 1] - lo)
     return inertia[b] * 2.0 * ne * v
 
 
 def _gz_loop_py(phi0, n_steps, stride, dt, tab, dheel, waving, x_ref, lam, sign, k_tr, we, phase, mg, b44,
-                inertia_total, capsize, kind, inertia, nu, alpha, beta, omega, a0, da, n, a_last, flat, last,
-                slope, traj, capsized, capsize_t):  # pragma: no cover - compiled
+                inertia_total, capsize, kind, inertia, nu, alpha, beta, omega, a0, da, n, a_last, offset, flat,
+                last, slope, traj, capsized, capsize_t):  # pragma: no cover - compiled
     h2, h6 = 0.5 * dt, dt / 6.0
     for b in range(phi0.size):
         x = phi0[b]
@@ -74,7 +75,7 @@ def _gz_loop_py(phi0, n_steps, stride, dt, tab, dheel, waving, x_ref, lam, sign,
                 xc = x_ref + sign * (we * ts - phase) / k_tr if waving else xs
                 m = mg * _gz(xs, xc, tab, dheel, x_ref, lam)
                 acc = -(b44 * vs + _damping(b, xs, vs, kind, inertia, nu, alpha, beta, omega, a0, da, n,
-                                            a_last, flat, last, slope) + m) / inertia_total
+                                            a_last, offset, flat, last, slope) + m) / inertia_total
                 w = 1.0 if (stage == 0 or stage == 3) else 2.0
                 ax += w * vs
                 av += w * acc
@@ -153,5 +154,5 @@ def gz_loop(phi0: np.ndarray, n_steps: int, stride: int, dt: float, table: np.nd
           np.ascontiguousarray(table, dtype=float), float(heel_step_rad), waving, float(x_ref), float(lam),
           float(sign), float(k_tr), float(we), float(phase), float(mg), float(b44), float(inertia_kg_m2),
           float(capsize_rad), d["kind"], d["inertia"], d["nu"], d["alpha"], d["beta"], d["omega"], d["a0"],
-          d["da"], d["n"], d["a_last"], d["flat"], d["last"], d["slope"], traj, capsized, capsize_t)
+          d["da"], d["n"], d["a_last"], d["offset"], d["flat"], d["last"], d["slope"], traj, capsized, capsize_t)
     return traj, capsized, capsize_t

@@ -33,7 +33,7 @@ import numpy as np
 
 from rollkit.geometry.hull import Hull
 
-__all__ = ["C11", "C11Particulars", "c11_form", "c11_hull", "solve_end_exponent"]
+__all__ = ["C11", "C11_FORM", "C11Form", "C11Particulars", "c11_form", "c11_hull", "solve_end_exponent"]
 
 
 @dataclass(frozen=True)
@@ -78,6 +78,39 @@ STERN_FLARE_DEG = 45.0
 N_MIDSHIP = 9.0
 
 
+@dataclass(frozen=True)
+class C11Form:
+    """The reconstruction's own choices above and at the turn of the bilge (not published).
+
+    The defaults are the committed C11 (``data/c11``); other values make the variants of the
+    sensitivity study (how much of a result is the reconstruction's).
+
+    Attributes
+    ----------
+    bow_flare_deg, stern_flare_deg : float
+        Flare angle of the side above the waterline at the bow and the stern [deg] (zero
+        amidships, blended in over the fore- and afterbody).
+    n_midship : float
+        Superellipse exponent of the midship section: 9 gives a bilge radius ≈ 4.8 m
+        (C_M ≈ 0.98); smaller values a rounder bilge.
+    """
+
+    bow_flare_deg: float = BOW_FLARE_DEG
+    stern_flare_deg: float = STERN_FLARE_DEG
+    n_midship: float = N_MIDSHIP
+
+    def __post_init__(self) -> None:
+        for name in ("bow_flare_deg", "stern_flare_deg"):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and 0.0 <= v < 70.0):
+                raise ValueError(f"C11Form.{name}: expected an angle in [0, 70) deg, got {v!r}")
+        if not (np.isfinite(self.n_midship) and 2.0 < self.n_midship <= 40.0):
+            raise ValueError(f"C11Form.n_midship: expected an exponent in (2, 40], got {self.n_midship!r}")
+
+
+C11_FORM = C11Form()
+
+
 def _smoothstep(u: np.ndarray) -> np.ndarray:
     u = np.clip(u, 0.0, 1.0)
     return u * u * (3.0 - 2.0 * u)
@@ -88,7 +121,7 @@ PF_WATERLINE = 1.6
 PA_WATERLINE = 1.7
 
 
-def c11_form(x: np.ndarray, n_end: float, p: C11Particulars = C11) -> dict[str, np.ndarray]:
+def c11_form(x: np.ndarray, n_end: float, p: C11Particulars = C11, form: C11Form = C11_FORM) -> dict[str, np.ndarray]:
     """Waterline half-breadth, keel height, section exponent and flare along the hull.
 
     Parameters
@@ -100,6 +133,8 @@ def c11_form(x: np.ndarray, n_end: float, p: C11Particulars = C11) -> dict[str, 
         U form, 1 = V form).
     p : C11Particulars, optional
         Particulars.
+    form : C11Form, optional
+        Flare and bilge (the reconstruction's choices).
 
     Returns
     -------
@@ -127,11 +162,11 @@ def c11_form(x: np.ndarray, n_end: float, p: C11Particulars = C11) -> dict[str, 
     zb[foot] = 0.25 * T * ((xi[foot] - 0.97) / 0.03) ** 2
     # section exponent: flat-bottomed amidships, fining to n_end at both ends
     w_mid = _smoothstep((xi - 0.12) / (xa - 0.12)) * _smoothstep((0.88 - xi) / (0.88 - xf))
-    n = n_end + (N_MIDSHIP - n_end) * w_mid
+    n = n_end + (form.n_midship - n_end) * w_mid
     # flare above the waterline
     bow = _smoothstep((xi - xf) / (1.0 - xf))
     stern = _smoothstep((xa - xi) / xa)
-    tan_flare = np.tan(np.radians(BOW_FLARE_DEG)) * bow + np.tan(np.radians(STERN_FLARE_DEG)) * stern
+    tan_flare = np.tan(np.radians(form.bow_flare_deg)) * bow + np.tan(np.radians(form.stern_flare_deg)) * stern
     deck = np.full_like(xi, p.depth_m) + 2.0 * _smoothstep((xi - 0.85) / 0.15)  # sheer forward
     return {"b": b, "zb": zb, "n": n, "tan_flare": tan_flare, "deck": deck}
 
@@ -162,7 +197,7 @@ def _station(x: float, f: dict[str, float], T: float, half: float, n_below: int,
 
 def c11_hull(
     n_end: float | None = None, n_stations: int = 41, n_below: int = 24, n_above: int = 6,
-    p: C11Particulars = C11,
+    p: C11Particulars = C11, form: C11Form = C11_FORM,
 ) -> Hull:
     """Build the reconstructed C11 hull.
 
@@ -178,6 +213,8 @@ def c11_hull(
         Points per station below and above the design waterline.
     p : C11Particulars, optional
         Particulars to match.
+    form : C11Form, optional
+        Flare and bilge (default: the committed C11).
 
     Returns
     -------
@@ -185,10 +222,10 @@ def c11_hull(
         Offsets of the reconstructed hull (x from the AP, z from the keel) [m].
     """
     if n_end is None:
-        n_end = solve_end_exponent(p, n_stations, n_below, n_above)
+        n_end = solve_end_exponent(p, n_stations, n_below, n_above, form)
     L, T, half = p.lpp_m, p.draft_m, p.beam_m / 2
     xs = np.linspace(0.0, L, n_stations)
-    f = c11_form(xs, n_end, p)
+    f = c11_form(xs, n_end, p, form)
     stations = []
     for i, x in enumerate(xs):
         fi = {k: float(v[i]) for k, v in f.items()}
@@ -220,7 +257,8 @@ def _volume(hull: Hull, draft_m: float, lpp_m: float) -> float:
 
 
 def solve_end_exponent(
-    p: C11Particulars = C11, n_stations: int = 41, n_below: int = 24, n_above: int = 6
+    p: C11Particulars = C11, n_stations: int = 41, n_below: int = 24, n_above: int = 6,
+    form: C11Form = C11_FORM,
 ) -> float:
     """The end-section exponent whose hull displaces ``p.displacement_t`` at ``p.draft_m``.
 
@@ -230,6 +268,8 @@ def solve_end_exponent(
         Particulars to match.
     n_stations, n_below, n_above : int, optional
         Hull resolution, as in :func:`c11_hull`.
+    form : C11Form, optional
+        Flare and bilge.
 
     Returns
     -------
@@ -246,7 +286,7 @@ def solve_end_exponent(
     target = p.volume_m3
 
     def err(n_end: float) -> float:
-        return _volume(c11_hull(n_end, n_stations, n_below, n_above, p), p.draft_m, p.lpp_m) - target
+        return _volume(c11_hull(n_end, n_stations, n_below, n_above, p, form), p.draft_m, p.lpp_m) - target
 
     lo, hi = 0.5, 6.0
     if err(lo) * err(hi) > 0:
