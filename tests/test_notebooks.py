@@ -27,9 +27,23 @@ SMOKE_PARAMETERS: dict[str, dict[str, object]] = {
     "03_hull_and_restoring.ipynb": {"run_bem": False, "n_omega": 8, "n_times": 25, "heel_step_deg": 5.0,
                                     "wave_heel_step_deg": 10.0, "lambda_over_lpp": [0.8, 1.4],
                                     "wave_heights_m": [8.0]},
+    "04_parametric_rolling_table2.ipynb": {"duration_s": 30.0, "tests": [309, 310, 312],
+                                           "models": ["ikeda", "blended", "decay"], "blend_iterations": 1,
+                                           "rungs": ["gz", "6dof"], "rung_model": "decay", "scales": [0.5, 1.0, 2.0],
+                                           "radiation_omega_points": 16, "gz_heel_step_deg": 5.0, "gz_n_crest": 8,
+                                           "decay_radiation": "strip"},
+    "05_damping_contribution.ipynb": {"damping_models": ["decay", "none"], "lambda_over_lpp": "0.8,1.2",
+                                      "wave_height_m": "6", "speed_kn": "0,10", "polar_speed_kn": "5",
+                                      "polar_heading_deg": "0,180", "duration_s": 300.0, "compare_6dof": True,
+                                      "compare_lambda_over_lpp": "1.0", "compare_duration_s": 30.0,
+                                      "scheduler_address": "synchronous"},
     "06_diagnose_and_extend.ipynb": {"duration_s": 1500.0, "trace_runs": [2]},
 }
 SMOKE_TIMEOUT = 600  # per cell [s]
+#: what a smoke run must show beyond one figure and the headline: (figures at least, texts in the outputs)
+SMOKE_EXPECTS: dict[str, tuple[int, tuple[str, ...]]] = {
+    "04_parametric_rolling_table2.ipynb": (6, ("MAE", "LOO")),   # Figs. 3, 4, 5, amplitudes, rungs, ...
+}
 
 
 def _load_build_reports():
@@ -118,6 +132,11 @@ def test_notebook_smoke_run(path: Path, tmp_path: Path) -> None:
         )
     outputs = [o for c in nbformat.read(executed, as_version=4).cells if c.cell_type == "code" for o in c.outputs]
     assert any("image/png" in o.get("data", {}) for o in outputs), f"{path.name} produced no figure"
+    assert not any(o.get("output_type") == "error" for o in outputs), path.name
+    n_fig, texts = SMOKE_EXPECTS.get(path.name, (1, ()))
+    assert sum("image/png" in o.get("data", {}) for o in outputs) >= n_fig, path.name
+    text = "".join(o.get("text", "") + str(o.get("data", {}).get("text/plain", "")) for o in outputs)
+    assert all(t in text for t in texts), (path.name, [t for t in texts if t not in text])
     headline = build_reports.headline_numbers(nbformat.read(executed, as_version=4))
     assert headline, f"{path.name}: no headline numbers (a cell tagged 'headline', see reports/README.md)"
     assert all(isinstance(k, str) and isinstance(v, (int, float, str)) for k, v in headline), headline
