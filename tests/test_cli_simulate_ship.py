@@ -20,6 +20,7 @@ import numpy as np
 import pytest
 
 from rollkit.cli import commands as cli
+from rollkit.hydrodynamics import cache as hcache
 
 REPO = Path(__file__).resolve().parents[1]
 SHIP = str(REPO / "data" / "c11" / "ship.json")
@@ -64,7 +65,7 @@ def no_strip(monkeypatch, cache):
         return real(ship, omega, *a, **kw)
 
     monkeypatch.setattr(strip_ship, "ship_coefficients", guarded)
-    monkeypatch.setattr(cli, "_strip_cache_key", lambda path: key)
+    monkeypatch.setattr(hcache, "strip_cache_key", lambda path: key)
 
 
 def _main(argv: list[str]) -> int:
@@ -323,8 +324,8 @@ def test_cache_lives_in_the_cache_dir_and_tracks_the_ship(cache, tmp_path):
     data["hull"] = str(REPO / "data" / "c11" / data["hull"])
     other = tmp_path / "other.json"
     other.write_text(json.dumps({**data, "kxx_m": 9.5}))
-    assert cli._strip_cache_key(SHIP) != cli._strip_cache_key(str(other))
-    assert cli._strip_cache_key(str(other)) == cli._strip_cache_key(str(other))
+    assert hcache.strip_cache_key(SHIP) != hcache.strip_cache_key(str(other))
+    assert hcache.strip_cache_key(str(other)) == hcache.strip_cache_key(str(other))
 
 
 def test_cache_dir_defaults(monkeypatch, tmp_path):
@@ -353,7 +354,7 @@ def test_corrupt_cache_is_rebuilt(cache, tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(strip_ship, "ship_coefficients", strip_theory)
     monkeypatch.setenv("ROLLKIT_CACHE_DIR", str(tmp_path))
     bad = tmp_path / good.name
-    monkeypatch.setattr(cli, "_strip_cache_key", lambda path: good.stem.removeprefix("strip0-"))
+    monkeypatch.setattr(hcache, "strip_cache_key", lambda path: good.stem.removeprefix("strip0-"))
     bad.write_bytes(b"not netCDF")
     res = _json(capsys, "--rung", "gz", "--duration-s", "100")
     assert res["natural_roll_period_s"] == pytest.approx(T44_S, rel=0.02)

@@ -44,6 +44,7 @@ SMOKE_TIMEOUT = 600  # per cell [s]
 #: what a smoke run must show beyond one figure and the headline: (figures at least, texts in the outputs)
 SMOKE_EXPECTS: dict[str, tuple[int, tuple[str, ...]]] = {
     "04_parametric_rolling_table2.ipynb": (6, ("MAE", "LOO")),   # Figs. 3, 4, 5, amplitudes, rungs, ...
+    "05_damping_contribution.ipynb": (5, ()),                     # maps, difference, speed maps, polar
 }
 
 

@@ -46,8 +46,10 @@ from rollkit.ship import Ship
 __all__ = ["CONCLUSIONS", "DEFAULT_VARIANTS", "Variant", "conclusions", "run_sensitivity", "variant_ship"]
 
 #: radiation frequencies for the variants [rad/s]: the gz rung needs A44, B44 at ω_e/2 only
-#: (0.19–0.27 rad/s for Table 2) and at the natural frequency; 40 points cover 0.1–1.6 rad/s
-VARIANT_OMEGA = np.linspace(0.1, 1.6, 40)
+#: (0.19–0.27 rad/s for Table 2) and at the natural frequency (0.27 rad/s); 20 points over
+#: 0.1–1.6 rad/s (roll's A44, B44 are smooth there; the 3dof/6dof rungs' memory would want the
+#: package's dense grid: pass ``radiation_omega``)
+VARIANT_OMEGA = np.linspace(0.1, 1.6, 20)
 
 
 @dataclass(frozen=True)
@@ -128,7 +130,7 @@ def variant_ship(variant: Variant, base: Ship) -> Ship:
 def run_sensitivity(base: Ship, decay: Mapping[str, float], *, variants: Sequence[Variant] = DEFAULT_VARIANTS,
                     models: Sequence[str] = ("ikeda", "decay"), rung: str = "gz", duration_s: float = 1000.0,
                     radiation_model: RadiationModel | None = None, gz_options: Mapping | None = None,
-                    progress: Callable[[int, int, str], None] | None = None) -> xr.Dataset:
+                    radiation_omega: np.ndarray | None = None, progress: Callable[[int, int, str], None] | None = None) -> xr.Dataset:
     """Table 2 under every variant, for each damping model, on one rung.
 
     Parameters
@@ -145,7 +147,9 @@ def run_sensitivity(base: Ship, decay: Mapping[str, float], *, variants: Sequenc
     duration_s : float
         Simulated time per run [s].
     radiation_model : RadiationModel, optional
-        The base ship's (else built on :data:`VARIANT_OMEGA`); rebuilt ships get their own.
+        The base ship's (else built on ``radiation_omega``); rebuilt ships get their own.
+    radiation_omega : numpy.ndarray, optional
+        Frequencies of the variants' radiation models [rad/s] (default :data:`VARIANT_OMEGA`).
     gz_options : mapping, optional
         For the gz rung (default 2° heel steps, 24 crest positions).
     progress : callable, optional
@@ -165,19 +169,19 @@ def run_sensitivity(base: Ship, decay: Mapping[str, float], *, variants: Sequenc
     if not variants:
         raise ValueError("run_sensitivity: no variants")
     gz = {"heel_step_deg": 2.0, "n_crest": 24, **dict(gz_options or {})}
-    base_rad = radiation_model if radiation_model is not None else RadiationModel.from_ship(base, 0.0,
-                                                                                            omega=VARIANT_OMEGA)
+    omega = VARIANT_OMEGA if radiation_omega is None else np.asarray(radiation_omega, float)
+    base_rad = radiation_model if radiation_model is not None else RadiationModel.from_ship(base, 0.0, omega=omega)
     rows = []
     for n, v in enumerate(variants):
         if progress is not None:
             progress(n, len(variants), v.name)
         ship = variant_ship(v, base)
-        rad = base_rad if ship is base else RadiationModel.from_ship(ship, 0.0, omega=VARIANT_OMEGA)
+        rad = base_rad if ship is base else RadiationModel.from_ship(ship, 0.0, omega=omega)
         runner = Table2Runner(ship, rad, decay=decay, duration_s=duration_s, gz_options={**gz, "smith": v.smith})
         if v.wave_height_scale != 1.0:
             runner.waves = [dataclasses.replace(w, height_m=w.height_m * v.wave_height_scale) for w in runner.waves]
         nt = len(runner.waves)
-        runs = [(i, scale_damping(runner.dampings(m)[i], v.damping_scale)) for m in models for i in range(nt)]
+        runs = [(i, scale_damping(runner.dampings(m, rung)[i], v.damping_scale)) for m in models for i in range(nt)]
         res = runner.run(rung, runs)
         amp = np.where(res["capsized"], runner.capsize_angle, res["amplitude"]).reshape(len(models), nt)
         amp = np.nan_to_num(amp, nan=0.0)

@@ -253,11 +253,10 @@ _SHIP_ARRAYS_PER_SAMPLE = 6 + 6 + 1 + 1 + 10
 #: Options of the Mathieu rung and of the hull rungs (each refused on the other's path).
 _MATHIEU_ONLY = ("wave_amplitude_m", "encounter_period_s")
 _SHIP_ONLY = ("rung", "radiation", "roll_damping", "wave_height_m", "wave_length_m", "wave_period_s",
-              "heading_deg", "speed_kn", "dt_s", "heave0_m", "pitch0_deg")
+              "heading_deg", "speed_kn", "dt_s", "heave0_m", "pitch0_deg", "decay_radiation")
 _DAMPING_NAMES = ("none", "ikeda", "blended", "decay")
 _COEFFICIENT_KEYS = ("nu", "alpha", "beta", "omega", "includes_radiation", "description")
 #: Version of the on-disk cache layout (bump to invalidate every cached file).
-_CACHE_FORMAT = 1
 
 
 def _flag(dest: str) -> str:
@@ -413,83 +412,17 @@ def read_roll_damping_file(path: str) -> dict:
 
 
 def cache_dir():
-    """The user cache folder of rollkit: ``$ROLLKIT_CACHE_DIR``, else ``$XDG_CACHE_HOME/rollkit``, else ``~/.cache/rollkit``."""
-    import os
-    from pathlib import Path
+    """The user cache folder of rollkit (:func:`rollkit.hydrodynamics.cache.cache_dir`)."""
+    from rollkit.hydrodynamics.cache import cache_dir as folder
 
-    if os.environ.get("ROLLKIT_CACHE_DIR"):
-        return Path(os.environ["ROLLKIT_CACHE_DIR"]).expanduser()
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base).expanduser() / "rollkit"
-
-
-def _strip_cache_key(ship_path: str) -> str:
-    """Content hash of what the zero-speed strip coefficients depend on: the ship file, its
-    offsets, the frequency grid, the section method and the code that computes them."""
-    import hashlib
-    from pathlib import Path
-
-    import rollkit
-    from rollkit.hydrodynamics.retardation import DEFAULT_OMEGA
-
-    h = hashlib.sha256()
-    p = Path(ship_path)
-    raw = p.read_bytes()
-    h.update(raw)
-    try:
-        hull = json.loads(raw.decode("utf-8")).get("hull")
-    except (ValueError, AttributeError):
-        hull = None
-    if isinstance(hull, str) and (p.parent / hull).is_file():
-        h.update((p.parent / hull).read_bytes())
-    h.update(f"frank|{_CACHE_FORMAT}|{rollkit.__version__}".encode())
-    h.update(DEFAULT_OMEGA.tobytes())
-    root = Path(rollkit.__file__).resolve().parent
-    for sub in ("hydrodynamics", "geometry"):
-        for src in sorted((root / sub).rglob("*.py")):
-            h.update(src.read_bytes())
-    h.update((root / "ship.py").read_bytes())
-    return h.hexdigest()[:32]
+    return folder()
 
 
 def _radiation_model(ship, ship_path: str, speed_m_s: float):
-    """The ship's RadiationModel at a speed, from cached zero-speed strip coefficients when present.
+    """The cached radiation model (:func:`rollkit.hydrodynamics.cache.cached_radiation_model`)."""
+    from rollkit.hydrodynamics.cache import cached_radiation_model
 
-    The strip theory runs at zero speed on the default dense grid (~25 s for the C11); the
-    forward-speed terms are added analytically (:meth:`RadiationModel.from_strip`), so one
-    cached file per ship serves every speed. The cache is a netCDF file in :func:`cache_dir`
-    named by :func:`_strip_cache_key`, written atomically; an unreadable one is rebuilt.
-    """
-    import warnings
-
-    import xarray as xr
-
-    from rollkit import RollkitWarning
-    from rollkit.core import io
-    from rollkit.hydrodynamics.retardation import DEFAULT_OMEGA, RadiationModel
-    from rollkit.hydrodynamics.strip.ship import ship_coefficients
-
-    path = cache_dir() / f"strip0-{_strip_cache_key(ship_path)}.nc"
-    ds = None
-    if path.is_file():
-        try:
-            with xr.open_dataset(path, engine=io.NETCDF_ENGINE) as f:
-                ds = f.load()
-            if ds.sizes.get("omega") != DEFAULT_OMEGA.size:
-                ds = None
-        except (OSError, ValueError, KeyError, RuntimeError):
-            ds = None
-    if ds is None:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")  # as RadiationModel.from_ship(quiet=True)
-            ds = ship_coefficients(ship, DEFAULT_OMEGA, 0.0, method="frank")
-        try:
-            io.write_netcdf(ds, path)
-        except OSError as exc:
-            warnings.warn(f"cannot write the radiation cache {path} ({exc.strerror or exc}); "
-                          "set ROLLKIT_CACHE_DIR to a writable folder", RollkitWarning, stacklevel=2)
-    return RadiationModel.from_strip(ds, speed_m_s, offset_m=(ship.lcg - ship.lpp_m / 2, 0.0, ship.zg_m),
-                                     ship_name=ship.name)
+    return cached_radiation_model(ship, ship_path, speed_m_s)
 
 
 class _Progress:
@@ -634,7 +567,8 @@ def _simulate_ship(args: argparse.Namespace) -> int:
         ds = simulate_ship(ship, rung=rung, radiation=radiation, roll_damping=kind, coefficients=coefficients,
                            wave=wave, speed_m_s=speed, duration_s=args.duration_s, dt_s=args.dt_s,
                            roll0_rad=math.radians(args.roll0_deg), heave0_m=args.heave0_m or 0.0,
-                           pitch0_rad=math.radians(args.pitch0_deg or 0.0), radiation_model=rad, progress=bar)
+                           pitch0_rad=math.radians(args.pitch0_deg or 0.0), radiation_model=rad, progress=bar,
+                           decay_radiation=args.decay_radiation or "rung")
     finally:
         bar.close()
     t_sim = time.perf_counter() - t_sim
@@ -687,6 +621,108 @@ def _simulate_ship(args: argparse.Namespace) -> int:
         _print_json(result)
     else:
         print(_ship_text(result, ship.name, wave, speed_kn))
+    return 0
+
+
+# ---------------------------------------------------------------------------------------------
+# sweep: many hull runs over a grid (rollkit.lab.sweep)
+
+#: Output cells of a sweep summarised in the text line [deg] (below: "no parametric roll").
+SWEEP_ROLL_THRESHOLD_DEG = 1.0
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from rollkit.lab.sweep import GZ_MIN_COS_HEADING, SweepGrid, SweepSpec, decay_coefficients, parse_range, run_sweep
+    from rollkit.ship import load_ship
+
+    rung = args.rung or "6dof"
+    radiation = args.radiation or ("constant" if rung == "gz" else "memory")
+    if rung == "gz" and radiation != "constant":
+        raise ValueError("--radiation memory: the gz rung takes A44 and B44 at the roll frequency of the response "
+                         "(constant); use --rung 3dof or 6dof for the memory form")
+    ranges = {flag: parse_range(getattr(args, dest), flag) for flag, dest in (
+        ("--lambda-over-lpp", "lambda_over_lpp"), ("--wave-height-m", "wave_height_m"),
+        ("--speed-kn", "speed_kn"), ("--heading-deg", "heading_deg"))}
+    for v in ranges["--lambda-over-lpp"]:
+        _check_number("--lambda-over-lpp", v, v > 0, "wave lengths over Lpp > 0")
+    for v in ranges["--wave-height-m"]:
+        _check_number("--wave-height-m", v, v >= 0, "wave heights >= 0 m")
+    for v in ranges["--speed-kn"]:
+        _check_number("--speed-kn", v, 0 <= v <= SHIP_MAX_SPEED_KN,
+                      f"forward speeds in [0, {SHIP_MAX_SPEED_KN:g}] kn (head seas: --heading-deg 180)")
+    if rung == "gz":
+        for v in ranges["--heading-deg"]:
+            if abs(math.cos(math.radians(v))) < GZ_MIN_COS_HEADING:
+                raise ValueError(f"--heading-deg = {v:g}: the gz rung needs a wave with a component along the ship "
+                                 "(|cos heading| >= 0.05); use --rung 3dof or 6dof in beam seas")
+    damping_arg = args.roll_damping or "ikeda"
+    coefficients, kind = None, damping_arg
+    if damping_arg not in _DAMPING_NAMES:
+        coefficients, kind = read_roll_damping_file(damping_arg), "coefficients"
+    if kind == "decay" and not args.decay:
+        raise ValueError("--roll-damping decay needs the decay records (--decay REC.csv ...)")
+    if args.decay and kind != "decay":
+        raise ValueError(f"--decay: the decay records are used only with --roll-damping decay "
+                         f"(got --roll-damping {damping_arg})")
+    _check_cutoff(args)
+    if Path(args.out).suffix.lower() != ".nc":
+        raise ValueError(f"--out {args.out}: expected a netCDF file name ending in .nc")
+    if args.workers is not None and not args.workers >= 1:
+        raise ValueError(f"--workers = {args.workers}: expected an integer >= 1 (worker processes of the local cluster)")
+    scheduler = args.scheduler or None
+    if args.workers is not None and scheduler not in (None, "local"):
+        raise ValueError(f"--workers: sets the local cluster's size; with --scheduler {scheduler} the scheduler's "
+                         "workers run the cells")
+    if args.batch_size is not None and not args.batch_size >= 1:
+        raise ValueError(f"--batch-size = {args.batch_size}: expected an integer >= 1 (3dof/6dof runs integrated together)")
+    duration = SHIP_DEFAULT_DURATION_S if args.duration_s is None else args.duration_s
+    roll0 = SHIP_DEFAULT_ROLL0_DEG if args.roll0_deg is None else args.roll0_deg
+    ship = load_ship(args.ship)
+    _check_ship_flags(argparse.Namespace(speed_kn=max(ranges["--speed-kn"]), duration_s=duration, dt_s=args.dt_s,
+                                         roll0_deg=roll0, heave0_m=0.0, pitch0_deg=0.0), ship)
+    if kind == "decay":
+        coefficients = decay_coefficients(_read_decay(args.decay, args), cutoff_hz=args.cutoff_hz)
+    grid = SweepGrid.from_edges(ranges["--lambda-over-lpp"], ranges["--wave-height-m"], ranges["--speed-kn"],
+                                ranges["--heading-deg"])
+    spec = SweepSpec(rung=rung, roll_damping=kind, coefficients=coefficients, duration_s=duration, dt_s=args.dt_s,
+                     roll0_rad=math.radians(roll0), radiation=radiation,
+                     **({"batch_size": args.batch_size} if args.batch_size is not None else {}))
+    progress = False if args.quiet else None
+    try:
+        sweep = run_sweep(ship, grid, spec, args.out, scheduler=scheduler, workers=args.workers or 2,
+                          radiation_models=lambda u: _radiation_model(ship, args.ship, u), progress=progress,
+                          keep_parts=args.keep_parts)
+    except KeyboardInterrupt:
+        print(f"rollkit: the finished cells are kept in {args.out}.parts/; the same command resumes the sweep",
+              file=sys.stderr)
+        raise
+    except OSError as exc:
+        if str(exc).startswith("scheduler "):  # the library names its argument; here it is the flag
+            raise OSError(f"--{exc}") from None
+        raise
+    ds = sweep.dataset
+    amplitude = ds["steady_amplitude"].values
+    rolling = int((amplitude > math.radians(SWEEP_ROLL_THRESHOLD_DEG)).sum())
+    capsized = int(ds["capsized"].values.sum())
+    largest = float(amplitude.max()) if (amplitude == amplitude).any() else float("nan")
+    result = {**sweep.summary(), "ship": ship.name, "rung": rung, "roll_damping": kind,
+              "max_steady_amplitude_deg": math.degrees(largest), "parametric_roll_cells": rolling,
+              "capsized_cells": capsized}
+    result = _finite(result)
+    if args.json:
+        _print_json(result)
+        return 0
+    rpm = result["runs_per_minute"]
+    speed = f"{rpm:.1f} runs/min" if rpm is not None else "nothing to compute"
+    top = (f"largest steady roll {result['max_steady_amplitude_deg']:.1f} deg"
+           if result["max_steady_amplitude_deg"] is not None else "no steady roll")
+    not_run = f", {result['not_run']} not run (breaking waves)" if result["not_run"] else ""
+    failed = f", {result['failed']} failed (see the file's attrs['failures'])" if result["failed"] else ""
+    print(f"sweep {rung}, {ship.name}, damping {kind}: {result['cells']} cells ({result['computed']} computed, "
+          f"{result['reused']} reused{not_run}{failed}); parametric roll (> {SWEEP_ROLL_THRESHOLD_DEG:g} deg) in "
+          f"{rolling} cells, capsized in {capsized}, {top}; {result['wall_s']:.1f} s, {speed}; wrote {args.out}")
     return 0
 
 
@@ -959,6 +995,9 @@ def build_parser() -> argparse.ArgumentParser:
                      help="viscous roll damping beyond radiation (default ikeda)")
     sim.add_argument("--decay", nargs="+", default=[], metavar="REC.csv",
                      help="decay records (--roll-damping decay; --model: when omega0 or damping come from them)")
+    sim.add_argument("--decay-radiation", choices=["rung", "strip"], default=None,
+                     help="decay/FILE.json damping less what the rung gives by itself: its own free decay "
+                          "(rung, default) or strip theory's B44 at the decay frequency (strip)")
     sim.add_argument("--wave-height-m", type=float, default=None, help="regular wave height H [m] (--ship)")
     sim.add_argument("--wave-length-m", type=float, default=None, help="wave length [m] (--ship)")
     sim.add_argument("--wave-period-s", type=float, default=None,
@@ -984,6 +1023,38 @@ def build_parser() -> argparse.ArgumentParser:
     _add_record_options(sim, what="decay records")
     sim.add_argument("--json", action="store_true", help="print one JSON object")
     sim.set_defaults(func=_simulate_dispatch)
+
+    swp = sub.add_parser("sweep", help="hull runs over a grid of wave lengths, heights, speeds and headings "
+                         "(dask.distributed; resumable)")
+    swp.add_argument("--ship", required=True, metavar="SHIP.json", help="ship file (with a hull)")
+    swp.add_argument("--lambda-over-lpp", required=True, metavar="RANGE",
+                     help="wave lengths over Lpp: START:STOP:COUNT (0.6:1.6:11), a comma list or one value")
+    swp.add_argument("--wave-height-m", required=True, metavar="RANGE", help="wave heights H [m] (as above)")
+    swp.add_argument("--speed-kn", default="0", metavar="RANGE", help="forward speeds [kn] (default 0)")
+    swp.add_argument("--heading-deg", default="0", metavar="RANGE",
+                     help="directions the waves travel to [deg]: 0 following seas (default), 180 head seas")
+    swp.add_argument("--rung", choices=["gz", "3dof", "6dof"], default=None, help="hull rung (default 6dof)")
+    swp.add_argument("--radiation", choices=["memory", "constant"], default=None,
+                     help="radiation forces of the 3dof/6dof rungs (default memory)")
+    swp.add_argument("--roll-damping", default=None, metavar="none|ikeda|blended|decay|FILE.json",
+                     help="viscous roll damping beyond radiation (default ikeda)")
+    swp.add_argument("--decay", nargs="+", default=[], metavar="REC.csv", help="decay records (--roll-damping decay)")
+    swp.add_argument("--duration-s", type=float, default=None, help="simulated time per run [s] (default 1500)")
+    swp.add_argument("--dt-s", type=float, default=None, help="fixed time step [s] (default: the rung's)")
+    swp.add_argument("--roll0-deg", type=float, default=None, help="initial roll [deg] (default 2)")
+    swp.add_argument("--out", required=True, metavar="SWEEP.nc",
+                     help="netCDF output; finished cells are kept in SWEEP.nc.parts/ until it is written")
+    swp.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                     help="dask scheduler tcp://HOST:8786, 'local' (default: a LocalCluster) or 'synchronous' "
+                          "(in this process)")
+    swp.add_argument("--workers", type=int, default=None, help="worker processes of the local cluster (default 2)")
+    swp.add_argument("--batch-size", type=int, default=None,
+                     help="3dof/6dof runs of one speed integrated together (default 4)")
+    swp.add_argument("--keep-parts", action="store_true", help="keep SWEEP.nc.parts/ after the output is written")
+    swp.add_argument("--quiet", action="store_true", help="no progress bar (it shows on a terminal)")
+    _add_record_options(swp, what="decay records")
+    swp.add_argument("--json", action="store_true", help="print one JSON object")
+    swp.set_defaults(func=_sweep)
 
     dia = sub.add_parser("diagnose", help="what the simulation gets wrong against runs in waves, why, and the fix")
     dia.add_argument("--model", required=True, metavar="MODEL.json", help="model file (kind mathieu)")
