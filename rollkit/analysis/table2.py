@@ -343,13 +343,16 @@ class Table2Runner:
         What the ``decay`` model subtracts from the decay fit's total damping: the rung's own
         free-decay damping (default, as :func:`rollkit.dynamics.ladder.simulate_ship`) or strip
         theory's roll radiation damping (:func:`rollkit.dynamics.ladder.decay_roll_damping`).
+    hull_options : mapping, optional
+        Keyword arguments of :class:`rollkit.dynamics.hull.HullSimulator` for the 3dof/6dof
+        rungs (``stretching``: ``"wheeler"`` default or ``"none"``; ``smith``; ``radiation``).
     """
 
     def __init__(self, ship: Ship, radiation_model: RadiationModel | None = None, *,
                  decay: Mapping[str, float] | None = None, tests: Sequence[int] | None = None,
                  duration_s: float = 800.0, dt_s: float | None = None, roll0_rad: float = math.radians(2.0),
                  capsize_angle_rad: float | None = None, gz_options: Mapping[str, Any] | None = None,
-                 decay_radiation: str = "rung") -> None:
+                 decay_radiation: str = "rung", hull_options: Mapping[str, Any] | None = None) -> None:
         if not isinstance(ship, Ship):
             raise TypeError(f"Table2Runner: ship must be a rollkit.ship.Ship, got {type(ship).__name__}")
         if not (math.isfinite(duration_s) and duration_s > 0):
@@ -379,6 +382,10 @@ class Table2Runner:
         self.roll0_rad = float(roll0_rad)
         self.capsize_angle = float(capsize_angle_rad if capsize_angle_rad is not None else CAPSIZE_ANGLE_RAD)
         self.gz_options = {"smith": True, **dict(gz_options or {})}
+        self.hull_options = dict(hull_options or {})
+        unknown = sorted(set(self.hull_options) - {"stretching", "smith", "radiation"})
+        if unknown:
+            raise ValueError(f"Table2Runner: hull_options takes stretching, smith, radiation; got {', '.join(unknown)}")
         lpp = float(ship.lpp_m)
         self.waves = [RegularWave(float(h), float(r) * lpp, heading_rad=0.0)
                       for r, h in zip(self.measured["lambda_over_lpp"].values, self.measured["wave_height"].values)]
@@ -407,7 +414,7 @@ class Table2Runner:
                                                **self.gz_options)
             else:
                 self._sims[rung] = HullSimulator(self.ship, rung, radiation_model=self.rad,
-                                                 capsize_angle_rad=self.capsize_angle)
+                                                 capsize_angle_rad=self.capsize_angle, **self.hull_options)
         return self._sims[rung]
 
     def dampings(self, model: str, rung: str = "6dof") -> list[ViscousRollDamping]:
