@@ -176,16 +176,7 @@ def run() -> dict:
                f"3dof {m['3dof_s_per_simulated_s']:.4f}, 6dof {m['6dof_s_per_simulated_s']:.4f}; "
                f"radiation model build {m['radiation_model_build_s']:.1f} s; step study ({STEP_STUDY_S:g} s): {steps}")
     return {"name": "hull_simulator_6dof", "value": wall6, "unit": "s", "target": TARGET_6DOF_S, "passed": passed,
-            "details": details, "metrics": _strict(m)}
-
-
-def _strict(obj):
-    """NaN (no steady amplitude: not settled) as None, so that latest.json stays strict JSON."""
-    if isinstance(obj, float):
-        return obj if math.isfinite(obj) else None
-    if isinstance(obj, dict):
-        return {k: _strict(v) for k, v in obj.items()}
-    return obj
+            "details": details, "metrics": m}
 
 
 if __name__ == "__main__":  # pragma: no cover

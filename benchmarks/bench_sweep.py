@@ -81,15 +81,7 @@ def run() -> dict:
                f"(0, 5, 10 kn x 0, 180 deg: 4 GZ tables shared by 24 cells) {m['gz_speed_heading_runs_per_minute']:.1f} "
                f"runs/min")
     return {"name": "sweep_runs_per_minute", "value": gz, "unit": "runs/min", "target": TARGET_GZ_RUNS_PER_MINUTE,
-            "passed": bool(gz >= TARGET_GZ_RUNS_PER_MINUTE), "details": details, "metrics": _strict(m)}
-
-
-def _strict(obj):
-    if isinstance(obj, float):
-        return obj if math.isfinite(obj) else None
-    if isinstance(obj, dict):
-        return {k: _strict(v) for k, v in obj.items()}
-    return obj
+            "passed": bool(gz >= TARGET_GZ_RUNS_PER_MINUTE), "details": details, "metrics": m}
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -73,8 +73,21 @@ def format_table(results: Sequence[dict]) -> str:
     return "\n".join("  ".join(cell.ljust(w) for cell, w in zip(row, widths)) + "  " + row[5] for row in rows)
 
 
+def _null_nan(obj):
+    """Non-finite floats as None, in nested dicts and lists (strict JSON)."""
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: _null_nan(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_null_nan(v) for v in obj]
+    return obj
+
+
 def write_results(results: Sequence[dict], path: Path = RESULTS) -> None:
-    """Write results as JSON atomically (NaN values become ``null``).
+    """Write results as JSON atomically (non-finite values become ``null``, also inside ``metrics``).
+
+    The results of benchmarks not run this time (a filtered run) are kept from the previous file.
 
     Parameters
     ----------
@@ -83,12 +96,20 @@ def write_results(results: Sequence[dict], path: Path = RESULTS) -> None:
     path
         Destination file; its folder is created when missing.
     """
+    previous = []
+    if path.is_file():
+        try:
+            previous = json.loads(path.read_text(encoding="utf-8")).get("results", [])
+        except (OSError, ValueError, AttributeError):
+            previous = []
+    names = {r["name"] for r in results}
+    kept = [r for r in previous if isinstance(r, dict) and r.get("name") not in names]
     document = {
         "generated": datetime.now(timezone.utc).isoformat(timespec="seconds"),
         "rollkit_version": rollkit.__version__,
         "python": platform.python_version(),
         "machine": f"{platform.machine()}, {os.cpu_count()} cores",
-        "results": [{**r, "value": r["value"] if math.isfinite(r["value"]) else None} for r in results],
+        "results": kept + [_null_nan(dict(r)) for r in results],
     }
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")

@@ -236,17 +236,15 @@ def test_decay_consistency_damping(decay_case):
     assert np.all(np.abs(nu_err) < 0.10), nu_err
 
 
-@pytest.mark.slow
-def test_decay_consistency_gz_rung(c11, rad):
-    """On the 1-DOF gz rung (no heave/pitch coupling, no station keeping) the decay damping's
-    radiation split is exact: the refit gives the records' nu_e(A) within 10 % at 5-15 deg — the
-    radiation part is not counted twice."""
+def _refit_decay(c11, rad, rung):
+    """The records' fit, the rung's 600 s decay from 17 deg with that damping, refitted: the
+    relative nu_e(A) error at 5-15 deg and the refit."""
     from rollkit.analysis import decay
     from rollkit.core import io
     from rollkit.dynamics.ladder import simulate_ship
 
     fit = decay.fit_decay([io.read_record(p) for p in DECAY_RECORDS])
-    out = simulate_ship(c11, rung="gz", roll_damping="decay", coefficients=dict(fit.damping.coef, omega=fit.omega0),
+    out = simulate_ship(c11, rung=rung, roll_damping="decay", coefficients=dict(fit.damping.coef, omega=fit.omega0),
                         radiation_model=rad, duration_s=600.0, roll0_rad=math.radians(17.0))
     rec = xr.Dataset({"roll": ("time", out["roll"].values[0], {"units": "rad"})},
                      coords={"time": ("time", out["time"].values, {"units": "s"})})
@@ -254,7 +252,15 @@ def test_decay_consistency_gz_rung(c11, rad):
         warnings.simplefilter("ignore")
         refit = decay.fit_decay([rec], model=fit.damping.model)
     A = np.radians([5.0, 7.5, 10.0, 12.5, 15.0])
-    err = refit.damping.nu_e(A) / fit.damping.nu_e(A) - 1
+    return refit.damping.nu_e(A) / fit.damping.nu_e(A) - 1, refit
+
+
+@pytest.mark.slow
+def test_decay_consistency_gz_rung(c11, rad):
+    """On the 1-DOF gz rung (no heave/pitch coupling, no station keeping) the decay damping's
+    radiation split is exact: the refit gives the records' nu_e(A) within 10 % at 5-15 deg — the
+    radiation part is not counted twice."""
+    err, refit = _refit_decay(c11, rad, "gz")
     print(f"\ndecay consistency gz: nu_e error {np.round(err, 4)}, T {2 * math.pi / refit.omega0:.3f} s")
     # counted twice, nu would be high by B44/(2 I) = 3.3e-4 1/s, 15 % of the records' nu at 5 deg
     assert np.all(np.abs(err) < 0.10), err
@@ -263,20 +269,7 @@ def test_decay_consistency_gz_rung(c11, rad):
 @pytest.mark.slow
 def test_decay_consistency_3dof_rung(c11, rad):
     """The 3dof rung (sway held) with the records' damping gives them back within 10 % at 5-15 deg."""
-    from rollkit.analysis import decay
-    from rollkit.core import io
-    from rollkit.dynamics.ladder import simulate_ship
-
-    fit = decay.fit_decay([io.read_record(p) for p in DECAY_RECORDS])
-    out = simulate_ship(c11, rung="3dof", roll_damping="decay", coefficients=dict(fit.damping.coef, omega=fit.omega0),
-                        radiation_model=rad, duration_s=600.0, roll0_rad=math.radians(17.0))
-    rec = xr.Dataset({"roll": ("time", out["roll"].values[0], {"units": "rad"})},
-                     coords={"time": ("time", out["time"].values, {"units": "s"})})
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        refit = decay.fit_decay([rec], model=fit.damping.model)
-    A = np.radians([5.0, 7.5, 10.0, 12.5, 15.0])
-    err = refit.damping.nu_e(A) / fit.damping.nu_e(A) - 1
+    err, _ = _refit_decay(c11, rad, "3dof")
     print(f"\ndecay consistency 3dof: nu_e error {np.round(err, 4)}")
     assert np.all(np.abs(err) < 0.10), err
 

@@ -508,6 +508,22 @@ def _write_ship_csv(run, path: str, meta: dict) -> None:
     io._atomic_write(path, write)
 
 
+def _damping_choice(args: argparse.Namespace) -> tuple[str, dict | None]:
+    """``--roll-damping`` (default ikeda) and ``--decay`` of the hull commands: the damping kind
+    and, for a coefficient file, its coefficients; the flags checked together."""
+    damping_arg = args.roll_damping or "ikeda"
+    coefficients, kind = None, damping_arg
+    if damping_arg not in _DAMPING_NAMES:
+        coefficients, kind = read_roll_damping_file(damping_arg), "coefficients"
+    if kind == "decay" and not args.decay:
+        raise ValueError("--roll-damping decay needs the decay records (--decay REC.csv ...)")
+    if args.decay and kind != "decay":
+        raise ValueError(f"--decay: the decay records are used only with --roll-damping decay "
+                         f"(got --roll-damping {damping_arg})")
+    _check_cutoff(args)
+    return kind, coefficients
+
+
 def _simulate_ship(args: argparse.Namespace) -> int:
     import time
     from pathlib import Path
@@ -529,16 +545,7 @@ def _simulate_ship(args: argparse.Namespace) -> int:
     if rung == "gz" and radiation != "constant":
         raise ValueError("--radiation memory: the gz rung takes A44 and B44 at the roll frequency of the response "
                          "(constant); use --rung 3dof or 6dof for the memory form")
-    damping_arg = args.roll_damping or "ikeda"
-    coefficients, kind = None, damping_arg
-    if damping_arg not in _DAMPING_NAMES:
-        coefficients, kind = read_roll_damping_file(damping_arg), "coefficients"
-    if kind == "decay" and not args.decay:
-        raise ValueError("--roll-damping decay needs the decay records (--decay REC.csv ...)")
-    if args.decay and kind != "decay":
-        raise ValueError(f"--decay: the decay records are used only with --roll-damping decay "
-                         f"(got --roll-damping {damping_arg})")
-    _check_cutoff(args)
+    kind, coefficients = _damping_choice(args)
     if args.out and Path(args.out).suffix.lower() not in (".csv", ".nc"):
         raise ValueError(f"--out {args.out}: expected a .csv or .nc file name")
     ship = load_ship(args.ship)
@@ -657,16 +664,7 @@ def _sweep(args: argparse.Namespace) -> int:
             if abs(math.cos(math.radians(v))) < GZ_MIN_COS_HEADING:
                 raise ValueError(f"--heading-deg = {v:g}: the gz rung needs a wave with a component along the ship "
                                  "(|cos heading| >= 0.05); use --rung 3dof or 6dof in beam seas")
-    damping_arg = args.roll_damping or "ikeda"
-    coefficients, kind = None, damping_arg
-    if damping_arg not in _DAMPING_NAMES:
-        coefficients, kind = read_roll_damping_file(damping_arg), "coefficients"
-    if kind == "decay" and not args.decay:
-        raise ValueError("--roll-damping decay needs the decay records (--decay REC.csv ...)")
-    if args.decay and kind != "decay":
-        raise ValueError(f"--decay: the decay records are used only with --roll-damping decay "
-                         f"(got --roll-damping {damping_arg})")
-    _check_cutoff(args)
+    kind, coefficients = _damping_choice(args)
     if Path(args.out).suffix.lower() != ".nc":
         raise ValueError(f"--out {args.out}: expected a netCDF file name ending in .nc")
     if args.workers is not None and not args.workers >= 1:

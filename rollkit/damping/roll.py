@@ -291,21 +291,26 @@ class RollDampingBatch:
         return np.where(a > self._alast, self._last + self._slope * (a - self._alast), nu)
 
 
+def table_nu_py(a, a0, da, n, a_last, offset, flat, last, slope):  # pragma: no cover - compiled
+    """``ν_e`` of one tabulated row at amplitude ``a`` (the rules of :meth:`RollDampingBatch._curve`):
+    the row ``flat[offset:offset + n]`` on the grid ``a0 + k da``, held below it, continued above
+    ``a_last`` with ``last + slope (a - a_last)``. Scalar, for compiled loops (:data:`table_nu`)."""
+    if a > a_last:
+        return last + slope * (a - a_last)
+    x = min(max((a - a0) / da, 0.0), n - 1.0)
+    i = min(int(x), n - 2)
+    u = x - i
+    lo = flat[offset + i]
+    return lo + u * (flat[offset + i + 1] - lo)
+
+
 def _tab_moment_py(phi, dphi, omega, inertia, a0, da, n, a_last, offset, flat, last, slope, out):  # pragma: no cover
     """Compiled :meth:`RollDampingBatch.moment` when every row is tabulated on an equally spaced
-    grid (row r's curve is ``flat[offset[r]:offset[r] + n[r]]``): ``I 2 ν_e(A_inst) φ'``, the rules
-    of :meth:`RollDampingBatch._curve`."""
+    grid: ``I 2 ν_e(A_inst) φ'`` with ``A_inst = sqrt(φ² + (φ'/ω)²)``."""
     for r in range(phi.size):
         v = dphi[r]
         a = math.sqrt(phi[r] * phi[r] + (v / omega[r]) ** 2)
-        if a > a_last[r]:
-            nu = last[r] + slope[r] * (a - a_last[r])
-        else:
-            x = min(max((a - a0[r]) / da[r], 0.0), n[r] - 1.0)
-            i = min(int(x), n[r] - 2)
-            u = x - i
-            lo = flat[offset[r] + i]
-            nu = lo + u * (flat[offset[r] + i + 1] - lo)
+        nu = table_nu(a, a0[r], da[r], n[r], a_last[r], offset[r], flat, last[r], slope[r])
         out[r] = inertia[r] * 2.0 * nu * v
 
 
@@ -316,6 +321,9 @@ try:
         raise ImportError("ROLLKIT_NO_NUMBA set")
     import numba as _numba
 except ImportError:   # the NumPy path (RollDampingBatch._curve)
+    table_nu = table_nu_py
     _tab_moment = None
 else:
+    #: :func:`table_nu_py` compiled (numba), callable from other compiled loops
+    table_nu = _numba.njit(cache=True, nogil=True)(table_nu_py)
     _tab_moment = _numba.njit(cache=True, nogil=True)(_tab_moment_py)

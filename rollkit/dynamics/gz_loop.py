@@ -16,6 +16,8 @@ import os
 
 import numpy as np
 
+from rollkit.damping.roll import table_nu
+
 __all__ = ["gz_loop", "available"]
 
 
@@ -45,14 +47,7 @@ def _damping(b, phi, v, kind, inertia, nu, alpha, beta, omega, a0, da, n, a_last
     if k == 1:
         return inertia[b] * (2.0 * nu[b] * v + alpha[b] * v * abs(v) + beta[b] * v * v * v)
     a = math.sqrt(phi * phi + (v / omega[b]) ** 2)
-    if a > a_last[b]:
-        ne = last[b] + slope[b] * (a - a_last[b])
-    else:
-        x = min(max((a - a0[b]) / da[b], 0.0), n[b] - 1.0)
-        i = min(int(x), n[b] - 2)
-        u = x - i
-        lo = flat[offset[b] + i]
-        ne = lo + u * (flat[offset[b] + i + 1] - lo)
+    ne = table_nu(a, a0[b], da[b], n[b], a_last[b], offset[b], flat, last[b], slope[b])
     return inertia[b] * 2.0 * ne * v
 
 
