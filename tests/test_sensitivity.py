@@ -104,3 +104,23 @@ def test_conclusions_skip_statements_of_absent_models():
     ds = _dataset([20.0], [10.0], [1], [0]).sel(model=["ikeda"])
     c = conclusions(ds)
     assert all("decay" not in s for s in c["statement"].values)
+
+
+@pytest.mark.slow
+def test_two_processes_give_the_same_table(c11):
+    """The variants are independent: spread over two processes the table is the same."""
+    from rollkit.analysis import decay
+    from rollkit.analysis.sensitivity import run_sensitivity
+    from rollkit.analysis.table2 import decay_coefficients
+    from rollkit.core import io
+
+    records = sorted((SHIP.parent / "decay").glob("c11_0kn_run*.csv"))
+    coef = decay_coefficients(decay.fit_decay([io.read_record(p) for p in records]))
+    chosen = [v for v in DEFAULT_VARIANTS if v.name in ("base", "damping x1.3", "H x1.1")]
+    kw = dict(variants=chosen, duration_s=60.0, gz_options={"heel_step_deg": 5.0, "n_crest": 8},
+              radiation_omega=np.linspace(0.1, 1.6, 12))
+    one = run_sensitivity(c11, coef, workers=1, **kw)
+    two = run_sensitivity(c11, coef, workers=2, **kw)
+    assert list(two["variant"].values) == [v.name for v in chosen]
+    np.testing.assert_allclose(two["amplitude"].values, one["amplitude"].values, rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(two["excited"].values, one["excited"].values)

@@ -127,10 +127,38 @@ def variant_ship(variant: Variant, base: Ship) -> Ship:
                        bilge_keel_scale=variant.bilge_keel_scale, name=f"C11 (reconstructed, {variant.name})")
 
 
+def _variant_row(v: Variant, base: Ship, base_rad: RadiationModel, omega: np.ndarray, decay: dict,
+                 duration_s: float, gz: dict, models: list, rung: str) -> dict:
+    """Table 2 of one variant (:func:`run_sensitivity`), as plain arrays."""
+    from rollkit.dynamics.ladder import response_frequency
+
+    ship = variant_ship(v, base)
+    rad = base_rad if ship is base else RadiationModel.from_ship(ship, 0.0, omega=omega)
+    runner = Table2Runner(ship, rad, decay=decay, duration_s=duration_s, gz_options={**gz, "smith": v.smith})
+    if v.wave_height_scale != 1.0:
+        runner.waves = [dataclasses.replace(w, height_m=w.height_m * v.wave_height_scale) for w in runner.waves]
+    nt = len(runner.waves)
+    runs = [(i, scale_damping(runner.dampings(m, rung)[i], v.damping_scale)) for m in models for i in range(nt)]
+    res = runner.run(rung, runs)
+    amp = np.where(res["capsized"], runner.capsize_angle, res["amplitude"]).reshape(len(models), nt)
+    amp = np.nan_to_num(amp, nan=0.0)
+    measured = runner.measured["measured_amplitude"].values
+    sc = score_amplitudes(amp, measured, capsized=res["capsized"].reshape(len(models), nt),
+                          onset_found=res["onset_found"].reshape(len(models), nt),
+                          capsize_angle_rad=runner.capsize_angle)
+    t44 = 2 * math.pi / response_frequency(ship, rad, None, 0.0)
+    return {"amplitude": amp, "error": sc["error"], "excited": sc["excited"],
+            "capsized": res["capsized"].reshape(len(models), nt), "mae": sc["mae"],
+            "mean_error": sc["error"].mean(axis=-1), "n_not_excited": sc["n_not_excited"],
+            "gm": float(ship.gm_m), "kxx": float(ship.kxx_m), "natural_roll_period": t44,
+            "measured": measured, "tests": runner.tests}
+
+
 def run_sensitivity(base: Ship, decay: Mapping[str, float], *, variants: Sequence[Variant] = DEFAULT_VARIANTS,
                     models: Sequence[str] = ("ikeda", "decay"), rung: str = "gz", duration_s: float = 1000.0,
                     radiation_model: RadiationModel | None = None, gz_options: Mapping | None = None,
-                    radiation_omega: np.ndarray | None = None, progress: Callable[[int, int, str], None] | None = None) -> xr.Dataset:
+                    radiation_omega: np.ndarray | None = None, workers: int = 1,
+                    progress: Callable[[int, int, str], None] | None = None) -> xr.Dataset:
     """Table 2 under every variant, for each damping model, on one rung.
 
     Parameters
@@ -152,8 +180,12 @@ def run_sensitivity(base: Ship, decay: Mapping[str, float], *, variants: Sequenc
         Frequencies of the variants' radiation models [rad/s] (default :data:`VARIANT_OMEGA`).
     gz_options : mapping, optional
         For the gz rung (default 2° heel steps, 24 crest positions).
+    workers : int
+        Processes to spread the variants over (1: in this process; 2 uses both cores of this
+        machine, the variants being independent).
     progress : callable, optional
-        ``progress(i, n, name)`` before each variant.
+        ``progress(i, n, name)`` before each variant (with ``workers > 1``: after each, in the
+        order they finish).
 
     Returns
     -------
@@ -171,32 +203,24 @@ def run_sensitivity(base: Ship, decay: Mapping[str, float], *, variants: Sequenc
     gz = {"heel_step_deg": 2.0, "n_crest": 24, **dict(gz_options or {})}
     omega = VARIANT_OMEGA if radiation_omega is None else np.asarray(radiation_omega, float)
     base_rad = radiation_model if radiation_model is not None else RadiationModel.from_ship(base, 0.0, omega=omega)
-    rows = []
-    for n, v in enumerate(variants):
-        if progress is not None:
-            progress(n, len(variants), v.name)
-        ship = variant_ship(v, base)
-        rad = base_rad if ship is base else RadiationModel.from_ship(ship, 0.0, omega=omega)
-        runner = Table2Runner(ship, rad, decay=decay, duration_s=duration_s, gz_options={**gz, "smith": v.smith})
-        if v.wave_height_scale != 1.0:
-            runner.waves = [dataclasses.replace(w, height_m=w.height_m * v.wave_height_scale) for w in runner.waves]
-        nt = len(runner.waves)
-        runs = [(i, scale_damping(runner.dampings(m, rung)[i], v.damping_scale)) for m in models for i in range(nt)]
-        res = runner.run(rung, runs)
-        amp = np.where(res["capsized"], runner.capsize_angle, res["amplitude"]).reshape(len(models), nt)
-        amp = np.nan_to_num(amp, nan=0.0)
-        measured = runner.measured["measured_amplitude"].values
-        sc = score_amplitudes(amp, measured, capsized=res["capsized"].reshape(len(models), nt),
-                              onset_found=res["onset_found"].reshape(len(models), nt),
-                              capsize_angle_rad=runner.capsize_angle)
-        from rollkit.dynamics.ladder import response_frequency
+    args = (base, base_rad, omega, dict(decay), float(duration_s), gz, models, rung)
+    if workers > 1 and len(variants) > 1:
+        import concurrent.futures as cf
+        import multiprocessing as mp
 
-        t44 = 2 * math.pi / response_frequency(ship, rad, None, 0.0)
-        rows.append({"amplitude": amp, "error": sc["error"], "excited": sc["excited"],
-                     "capsized": res["capsized"].reshape(len(models), nt), "mae": sc["mae"],
-                     "mean_error": sc["error"].mean(axis=-1), "n_not_excited": sc["n_not_excited"],
-                     "gm": float(ship.gm_m), "kxx": float(ship.kxx_m), "natural_roll_period": t44,
-                     "measured": measured, "tests": runner.tests})
+        rows = [None] * len(variants)
+        with cf.ProcessPoolExecutor(max_workers=int(workers), mp_context=mp.get_context("fork")) as pool:
+            futures = {pool.submit(_variant_row, v, *args): n for n, v in enumerate(variants)}
+            for done, fut in enumerate(cf.as_completed(futures)):
+                rows[futures[fut]] = fut.result()
+                if progress is not None:
+                    progress(done + 1, len(variants), variants[futures[fut]].name)
+    else:
+        rows = []
+        for n, v in enumerate(variants):
+            if progress is not None:
+                progress(n, len(variants), v.name)
+            rows.append(_variant_row(v, *args))
     names = [v.name for v in variants]
     dims3, dims2 = ("variant", "model", "test"), ("variant", "model")
     ds = xr.Dataset(
