@@ -249,3 +249,24 @@ def test_local_cluster_of_two_workers(ship, tmp_path):
     xr.testing.assert_identical(res.dataset[["steady_amplitude", "capsized"]],
                                 expected.dataset[["steady_amplitude", "capsized"]])
     assert (tmp_path / "s.nc").exists() and not (tmp_path / "s.nc.parts").exists()
+
+
+def test_a_decay_cell_is_the_simulate_ship_run(ship):
+    """A gz cell with decay damping runs exactly as simulate_ship does: the decay damping less the
+    rung's own free-decay damping (not strip theory's B44 split)."""
+    import math as _m
+
+    from rollkit.dynamics.ladder import simulate_ship
+    from rollkit.hydrodynamics.retardation import RadiationModel
+    from rollkit.lab import sweep as sw
+
+    rad = RadiationModel.from_ship(ship, 0.0, omega=np.linspace(0.1, 1.6, 12))
+    coef = {"nu": 0.0022, "alpha": 0.29, "beta": 2.15, "omega": 0.2758}
+    spec = sw.SweepSpec(rung="gz", roll_damping="decay", coefficients=coef, duration_s=200.0)
+    cell = sw.Cell((0, 0, 0, 0), 1.0, 6.0, 0.0, 0.0)
+    got = sw.run_cells(ship, rad, spec, [cell])[0]
+    want = simulate_ship(ship, rung="gz", roll_damping="decay", coefficients=coef, wave=cell.wave(ship.lpp_m),
+                         duration_s=200.0, radiation_model=rad)
+    assert "free-decay" in want.attrs["damping"]
+    assert got["max_roll"] == pytest.approx(float(np.abs(want["roll"].values[0]).max()), rel=1e-12)
+    assert got["max_roll"] < _m.radians(60.0)

@@ -425,16 +425,19 @@ _CACHE_LIMIT = 256
 
 
 def _damper(spec: SweepSpec, ship: Ship, rad: RadiationModel, wave: RegularWave | None, speed: float,
-            coefficients: dict | None):
-    """The viscous roll damping of a cell as :func:`simulate_ship` builds it, cached per response frequency."""
+            coefficients: dict | None, simulator=None):
+    """The viscous roll damping of a cell as :func:`simulate_ship` builds it (decay damping less the
+    rung's own free-decay damping, from ``simulator``), cached per response frequency (decay and
+    coefficient dampings, which do not depend on it, per rung)."""
     omega = response_frequency(ship, rad, wave, speed)
+    per_rung = spec.roll_damping in ("decay", "coefficients")
     key = (_ship_fingerprint(ship), spec.roll_damping, json.dumps(coefficients, sort_keys=True), round(speed, 12),
-           round(omega, 12), id(rad))
+           spec.rung if per_rung else round(omega, 12), id(rad))
     if key not in _DAMPERS:
         if len(_DAMPERS) >= _CACHE_LIMIT:
             _DAMPERS.clear()
         _DAMPERS[key] = roll_damping_for(spec.roll_damping, ship, rad, omega=omega, speed_m_s=speed,
-                                         coefficients=coefficients)
+                                         coefficients=coefficients, simulator=simulator)
     return _DAMPERS[key]
 
 
@@ -448,9 +451,9 @@ def _gz_run(ship: Ship, rad: RadiationModel, spec: SweepSpec, wave: RegularWave 
     gz run's cost). :class:`GZSimulator` keeps its tables in a per-instance dict; here the
     instances of this process share one dict per ship.
     """
-    damping = _damper(spec, ship, rad, wave, speed, coefficients)
-    sim = GZSimulator(ship, speed_m_s=speed, roll_damping=damping, radiation_model=rad, smith=True,
+    sim = GZSimulator(ship, speed_m_s=speed, radiation_model=rad, smith=True,
                       capsize_angle_rad=spec.capsize_angle_rad)
+    sim.roll_damping = _damper(spec, ship, rad, wave, speed, coefficients, simulator=sim)
     if isinstance(getattr(sim, "_tables", None), dict):
         key = (_ship_fingerprint(ship), sim.smith, sim.n_crest, sim.heel.tobytes())
         if key not in _GZ_TABLES and len(_GZ_TABLES) >= 8:
@@ -519,9 +522,9 @@ def run_cells(ship: Ship, radiation_model: RadiationModel, spec: SweepSpec, cell
     t0 = time.perf_counter()
     try:
         waves = [c.wave(lpp, g) if c.wave_height_m > 0 else None for c in cells]
-        dampers = [_damper(spec, ship, radiation_model, w, speed, coefficients) for w in waves]
-        sim = HullSimulator(ship, spec.rung, speed_m_s=speed, radiation=spec.radiation, roll_damping=dampers[0],
+        sim = HullSimulator(ship, spec.rung, speed_m_s=speed, radiation=spec.radiation,
                             radiation_model=radiation_model, capsize_angle_rad=spec.capsize_angle_rad)
+        dampers = [_damper(spec, ship, radiation_model, w, speed, coefficients, simulator=sim) for w in waves]
         ds = sim.simulate(waves=waves, roll_damping=dampers, duration_s=spec.duration_s, dt_s=spec.dt_s,
                           roll0_rad=spec.roll0_rad)
     except ValueError:
