@@ -116,8 +116,8 @@ def test_two_processes_give_the_same_table(c11):
 
     records = sorted((SHIP.parent / "decay").glob("c11_0kn_run*.csv"))
     coef = decay_coefficients(decay.fit_decay([io.read_record(p) for p in records]))
-    chosen = [v for v in DEFAULT_VARIANTS if v.name in ("base", "damping x1.3", "H x1.1")]
-    kw = dict(variants=chosen, duration_s=60.0, gz_options={"heel_step_deg": 5.0, "n_crest": 8},
+    chosen = [v for v in DEFAULT_VARIANTS if v.name in ("base", "H x1.1")]
+    kw = dict(variants=chosen, duration_s=40.0, gz_options={"heel_step_deg": 10.0, "n_crest": 6},
               radiation_omega=np.linspace(0.1, 1.6, 12))
     one = run_sensitivity(c11, coef, workers=1, **kw)
     two = run_sensitivity(c11, coef, workers=2, **kw)

@@ -573,7 +573,11 @@ class GZSimulator:
         self.rad = radiation_model if radiation_model is not None else RadiationModel.from_ship(ship, self.speed)
         self.smith = bool(smith)
         self.capsize_angle = float(capsize_angle_rad if capsize_angle_rad is not None else CAPSIZE_ANGLE_RAD)
-        self.heel = np.radians(np.arange(0.0, math.degrees(self.capsize_angle) + 2 * heel_step_deg, heel_step_deg))
+        if not (math.isfinite(heel_step_deg) and 0.0 < heel_step_deg <= 10.0):
+            raise ValueError(f"heel_step_deg must lie in (0, 10] deg, got {heel_step_deg!r}")
+        # equally spaced from upright past the capsize angle, below 90 deg (the hydrostatics' limit)
+        top = min(math.degrees(self.capsize_angle) + 2 * heel_step_deg, 89.9)
+        self.heel = np.radians(np.arange(0.0, top, heel_step_deg))
         self.n_crest = int(n_crest)
         self.mass = float(ship.mass_kg)
         self.g = float(ship.g_m_s2)
