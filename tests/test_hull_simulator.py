@@ -193,16 +193,15 @@ def test_linear_limit_3dof_memory(c11, rad):
 DECAY_RECORDS = sorted((ROOT / "data" / "c11" / "decay").glob("c11_0kn_run*.csv"))
 
 
-@pytest.fixture(scope="module")
-def decay_case(c11, rad):
-    """The 0 kn records' fit and the 6-DOF (sway free) decay from 17 deg with their damping, refitted."""
+def _refit_decay(c11, rad, rung):
+    """The records' fit, the rung's 600 s decay from 17 deg with that damping, refitted: the
+    relative nu_e(A) error at 5-15 deg, the refit, the records' fit and the simulation."""
     from rollkit.analysis import decay
     from rollkit.core import io
     from rollkit.dynamics.ladder import simulate_ship
 
     fit = decay.fit_decay([io.read_record(p) for p in DECAY_RECORDS])
-    coef = dict(fit.damping.coef, omega=fit.omega0)
-    out = simulate_ship(c11, rung="6dof", radiation="memory", roll_damping="decay", coefficients=coef,
+    out = simulate_ship(c11, rung=rung, roll_damping="decay", coefficients=dict(fit.damping.coef, omega=fit.omega0),
                         radiation_model=rad, duration_s=600.0, roll0_rad=math.radians(17.0))
     rec = xr.Dataset({"roll": ("time", out["roll"].values[0], {"units": "rad"})},
                      coords={"time": ("time", out["time"].values, {"units": "s"})})
@@ -210,7 +209,13 @@ def decay_case(c11, rad):
         warnings.simplefilter("ignore")
         refit = decay.fit_decay([rec], model=fit.damping.model)
     A = np.radians([5.0, 7.5, 10.0, 12.5, 15.0])
-    nu_err = refit.damping.nu_e(A) / fit.damping.nu_e(A) - 1
+    return refit.damping.nu_e(A) / fit.damping.nu_e(A) - 1, refit, fit, out
+
+
+@pytest.fixture(scope="module")
+def decay_case(c11, rad):
+    """The 0 kn records' fit and the 6-DOF (sway free) decay from 17 deg with their damping, refitted."""
+    nu_err, refit, fit, out = _refit_decay(c11, rad, "6dof")
     period = (2 * math.pi / fit.omega0, 2 * math.pi / refit.omega0)
     print(f"\ndecay consistency 6dof: records T = {period[0]:.3f} s, simulated T = {period[1]:.3f} s "
           f"({period[1] / period[0] - 1:+.4f}); nu_e error at 5/7.5/10/12.5/15 deg: {np.round(nu_err, 3)}")
@@ -236,31 +241,12 @@ def test_decay_consistency_damping(decay_case):
     assert np.all(np.abs(nu_err) < 0.10), nu_err
 
 
-def _refit_decay(c11, rad, rung):
-    """The records' fit, the rung's 600 s decay from 17 deg with that damping, refitted: the
-    relative nu_e(A) error at 5-15 deg and the refit."""
-    from rollkit.analysis import decay
-    from rollkit.core import io
-    from rollkit.dynamics.ladder import simulate_ship
-
-    fit = decay.fit_decay([io.read_record(p) for p in DECAY_RECORDS])
-    out = simulate_ship(c11, rung=rung, roll_damping="decay", coefficients=dict(fit.damping.coef, omega=fit.omega0),
-                        radiation_model=rad, duration_s=600.0, roll0_rad=math.radians(17.0))
-    rec = xr.Dataset({"roll": ("time", out["roll"].values[0], {"units": "rad"})},
-                     coords={"time": ("time", out["time"].values, {"units": "s"})})
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        refit = decay.fit_decay([rec], model=fit.damping.model)
-    A = np.radians([5.0, 7.5, 10.0, 12.5, 15.0])
-    return refit.damping.nu_e(A) / fit.damping.nu_e(A) - 1, refit
-
-
 @pytest.mark.slow
 def test_decay_consistency_gz_rung(c11, rad):
     """On the 1-DOF gz rung (no heave/pitch coupling, no station keeping) the decay damping's
     radiation split is exact: the refit gives the records' nu_e(A) within 10 % at 5-15 deg — the
     radiation part is not counted twice."""
-    err, refit = _refit_decay(c11, rad, "gz")
+    err, refit, _, _ = _refit_decay(c11, rad, "gz")
     print(f"\ndecay consistency gz: nu_e error {np.round(err, 4)}, T {2 * math.pi / refit.omega0:.3f} s")
     # counted twice, nu would be high by B44/(2 I) = 3.3e-4 1/s, 15 % of the records' nu at 5 deg
     assert np.all(np.abs(err) < 0.10), err
@@ -269,7 +255,7 @@ def test_decay_consistency_gz_rung(c11, rad):
 @pytest.mark.slow
 def test_decay_consistency_3dof_rung(c11, rad):
     """The 3dof rung (sway held) with the records' damping gives them back within 10 % at 5-15 deg."""
-    err, _ = _refit_decay(c11, rad, "3dof")
+    err, *_ = _refit_decay(c11, rad, "3dof")
     print(f"\ndecay consistency 3dof: nu_e error {np.round(err, 4)}")
     assert np.all(np.abs(err) < 0.10), err
 

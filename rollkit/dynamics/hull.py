@@ -248,7 +248,7 @@ class HullSimulator:
         """Hydrostatic + Froude-Krylov forces and weight, (batch, 6) [N, N m] about G.
 
         ``wave`` is one wave for every row, or per-row arrays (:meth:`_wave_rows`, shape
-        (batch, 1); calm rows have amplitude 0), so that a batch of runs in different waves
+        (batch,); calm rows have amplitude 0), so that a batch of runs in different waves
         costs one kernel call. The incident wave at the stations is
         :func:`rollkit.hydrostatics.pressure.station_wave` at ``X = x_G + (x - x_G)``,
         ``Y = y_G + (x - x_G) ψ`` (:func:`~rollkit.hydrostatics.pressure.ship_station_wave`,
@@ -264,11 +264,11 @@ class HullSimulator:
             f = self.pressure.forces_array(heave, roll, pitch, tilt_arm=True)
         else:
             zeta, zx = ship_station_wave(q[:, 0], q[:, 1], q[:, 5], self.dx_st, self.arm_st, t,
-                                         wave["a1"] * self._ramp(t), wave["kc1"], wave["ks1"], wave["we1"],
-                                         wave["ph1"])
+                                         wave["amplitude"] * self._ramp(t), wave["kc"], wave["ks"],
+                                         wave["omega_e"], wave["phase"])
             # the slope is passed on every rung: the pitch moment of the surge Froude-Krylov force
             # acts on the 3dof rung too (only the surge motion is held there)
-            f = self.pressure.forces_array(heave, roll, pitch, zeta, zx, wave["k1"],
+            f = self.pressure.forces_array(heave, roll, pitch, zeta, zx, wave["k"],
                                            stretching=self.stretching, smith=self.smith, tilt_arm=True)
         out = np.zeros((nb, 6))
         out[:, 0] = f[0]
@@ -516,27 +516,22 @@ class HullSimulator:
         return 0.5 * (1.0 - math.cos(math.pi * t / self.ramp_s))
 
     def _wave_rows(self, run_waves) -> dict | None:
-        """Per-run wave parameters as (batch, 1) arrays (None when every run is in calm water).
+        """Per-run wave parameters as contiguous (batch,) arrays (None when every run is in calm water).
 
-        ``amplitude``, ``k``, ``heading``, ``omega_e``, ``phase``, ``kc = k cos β``, ``ks = k sin β``;
-        for :meth:`_hydro` the same as contiguous (batch,) arrays, named with a suffix 1 (``a1`` the
-        amplitude, ``k1``, ``kc1``, ``ks1``, ``we1``, ``ph1``).
+        ``amplitude`` (0 for calm rows), ``k``, ``kc = k cos β``, ``ks = k sin β``, ``omega_e``,
+        ``phase``: the arguments :meth:`_hydro` passes to the kernel and the station wave.
         """
         waving = [w is not None and w.height_m > 0 for w in run_waves]
         if not any(waving):
             return None
         ref = next(w for w, on in zip(run_waves, waving) if on)
         rows = [w if on else ref for w, on in zip(run_waves, waving)]
-        col = lambda v: np.asarray(v, float)[:, None]  # noqa: E731
-        k = col([w.k for w in rows])
-        beta = col([w.heading_rad for w in rows])
-        out = {"amplitude": col([w.amplitude_m if on else 0.0 for w, on in zip(rows, waving)]),
-                "k": k, "heading": beta, "omega_e": col([w.encounter_frequency(self.speed) for w in rows]),
-                "phase": col([w.phase_rad for w in rows]), "kc": k * np.cos(beta), "ks": k * np.sin(beta),
-                "k1": np.ascontiguousarray(k[:, 0])}
-        flat = {name + "1": np.ascontiguousarray(out[key][:, 0]) for name, key in
-                (("a", "amplitude"), ("kc", "kc"), ("ks", "ks"), ("we", "omega_e"), ("ph", "phase"))}
-        return out | flat
+        k = np.array([w.k for w in rows], float)
+        beta = np.array([w.heading_rad for w in rows], float)
+        return {"amplitude": np.array([w.amplitude_m if on else 0.0 for w, on in zip(rows, waving)], float),
+                "k": k, "kc": k * np.cos(beta), "ks": k * np.sin(beta),
+                "omega_e": np.array([w.encounter_frequency(self.speed) for w in rows], float),
+                "phase": np.array([w.phase_rad for w in rows], float)}
 
 
 class GZSimulator:

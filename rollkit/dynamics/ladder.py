@@ -178,8 +178,6 @@ def roll_damping_for(kind: str, ship: Ship, radiation: RadiationModel, *, omega:
     if kind in ("decay", "coefficients"):
         if not coefficients or "omega" not in coefficients:
             raise ValueError(f"roll damping {kind!r} needs coefficients nu, alpha, beta and omega")
-        if simulator is None:
-            decay_radiation = "strip"
         if simulator is not None:
             return decay_roll_damping(coefficients, simulator, label=kind, decay_radiation=decay_radiation)
         c = coefficients

@@ -1034,7 +1034,7 @@ class HullPressure:
             bufs = self._buffers[nb] = (np.empty((10, nb, self.n_stations)), np.empty((6, nb)))
         st, tot = bufs
         surge = zeta_x is not None
-        _kernel(self._ys, self._zs, cphi, sphi, w, k_rad_m if use_exp else self._kzero(nb),
+        _kernel(self._ys, self._zs, cphi, sphi, w, k_rad_m if use_exp else self._zeros((nb,)),
                 zeta_m if use_exp else w, zeta_x if surge else w, pitch_rad, self.weights, self._wx, self._xg,
                 self._kg_f, self._eps2_f, _COEF_FAST, _C_TERMS, _EINV, use_exp, use_exp and stretching == "none",
                 surge, bool(tilt_arm), st, tot)
@@ -1042,9 +1042,6 @@ class HullPressure:
         if not np.isfinite(res).all():
             self._raise_nonfinite(heave_m, roll_rad, pitch_rad, zeta_m, zeta_x)
         return res
-
-    def _kzero(self, nb: int) -> np.ndarray:
-        return self._zeros((nb,))
 
     # ------------------------------------------------------------------ helpers
     @staticmethod
