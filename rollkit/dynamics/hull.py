@@ -558,11 +558,15 @@ class GZSimulator:
     heel_step_deg, n_crest : optional
         Table resolution (default 1°, 48 crest positions).
     capsize_angle_rad : float, optional
+    restoring : RestoringChange, optional
+        A change of the restoring in waves (:mod:`rollkit.dynamics.restoring`: ΔKG, heeling arm,
+        GZ shape, mean GM shift, modulation) applied to the hull's tables; None: the hull as it is.
     """
 
     def __init__(self, ship: Ship, *, speed_m_s: float = 0.0, roll_damping: ViscousRollDamping | None = None,
                  radiation_model: RadiationModel | None = None, smith: bool = False, heel_step_deg: float = 1.0,
-                 n_crest: int = 48, capsize_angle_rad: float | None = None) -> None:
+                 n_crest: int = 48, capsize_angle_rad: float | None = None,
+                 restoring: "RestoringChange | None" = None) -> None:
         self.ship, self.speed = ship, float(speed_m_s)
         self.roll_damping = roll_damping or ViscousRollDamping()
         self.rad = radiation_model if radiation_model is not None else RadiationModel.from_ship(ship, self.speed)
@@ -580,6 +584,26 @@ class GZSimulator:
         self._tables: dict[tuple, np.ndarray] = {}
         #: step with the compiled loop when numba is present (False: the NumPy reference loop)
         self.compiled = True
+        from rollkit.dynamics.restoring import RestoringChange
+
+        self.restoring = restoring if restoring is not None else RestoringChange()
+
+    def with_restoring(self, restoring: "RestoringChange | None") -> "GZSimulator":
+        """The same simulator with another restoring change, sharing the hull's GZ tables (no new hydrostatics)."""
+        import copy
+
+        from rollkit.dynamics.restoring import RestoringChange
+
+        other = copy.copy(self)
+        other.restoring = restoring if restoring is not None else RestoringChange()
+        return other
+
+    def changed_table(self, wave: RegularWave | None) -> np.ndarray:
+        """The GZ table the runs roll on: :meth:`table` with :attr:`restoring` applied (odd part) [m]."""
+        tab = self.table(wave)
+        if self.restoring.is_identity:
+            return tab
+        return self.restoring.apply(tab, self.table(None)[0], self.heel, float(self.ship.gm_m))
 
     def table(self, wave: RegularWave | None) -> np.ndarray:
         """GZ [m] over (crest position, heel ≥ 0): (n_crest, n_heel); calm water: (1, n_heel)."""
@@ -639,13 +663,20 @@ class GZSimulator:
 
     def simulate(self, wave: RegularWave | None = None, *, duration_s: float = 1500.0, dt_s: float | None = None,
                  roll0_rad: np.ndarray | float = math.radians(2.0), roll_damping: Sequence[ViscousRollDamping] | None = None,
-                 sample_dt_s: float | None = None, analyse: bool = True, **_ignored) -> xr.Dataset:
-        """Integrate a batch of runs (one wave; arrays of initial roll make a batch); see :class:`HullSimulator`."""
+                 sample_dt_s: float | None = None, analyse: bool = True, arrays: bool = False,
+                 **_ignored) -> xr.Dataset:
+        """Integrate a batch of runs (one wave; arrays of initial roll make a batch); see :class:`HullSimulator`.
+
+        ``arrays=True`` returns ``(time [s], roll [rad] of shape (batch, time), capsized)`` instead of
+        the Dataset (for loops that only read the roll: the candidate searches of
+        :mod:`rollkit.analysis.hull_diagnosis`).
+        """
         r0 = np.atleast_1d(np.asarray(roll0_rad, float))
         nb = max(r0.size, len(roll_damping) if roll_damping is not None else 1)
         r0 = np.broadcast_to(r0, (nb,)).copy()
         dampers = list(roll_damping) if roll_damping is not None else [self.roll_damping] * nb
-        tab = self.table(wave)
+        tab = self.changed_table(wave)
+        arm = float(self.restoring.heel_arm_m)
         waving = wave is not None and wave.height_m > 0
         lam = self._trace(wave) if waving else 1.0
         we = wave.encounter_frequency(self.speed) if waving else 0.0
@@ -669,6 +700,8 @@ class GZSimulator:
 
         def acc(t, phi, dphi):
             m = mg * self.gz(phi, np.full_like(phi, crest(t)), tab, lam) if waving else mg * self.gz(phi, phi, tab, lam)
+            if arm:
+                m = m - mg * arm * np.cos(phi)
             return -(b44 * dphi + damper.moment(phi, dphi) + m) / inertia
 
         phi, dphi = r0.copy(), np.zeros(nb)
@@ -682,7 +715,7 @@ class GZSimulator:
             roll, capsized, capsize_t = gz_loop.gz_loop(
                 r0, n_steps, stride, dt, tab, float(self.heel[1] - self.heel[0]),
                 (self.x_ref, lam, sign, k_tr, we, phase) if waving else None, mg, b44, inertia,
-                self.capsize_angle, compiled, n_out)
+                self.capsize_angle, compiled, n_out, heel_arm_m=arm)
             traj[:, :, 3] = roll
             n_steps = 0
         for step in range(n_steps):
@@ -697,6 +730,8 @@ class GZSimulator:
             if (step + 1) % stride == 0:
                 traj[(step + 1) // stride, :, 3] = phi
         time = np.arange(n_out) * dt * stride
+        if arrays:
+            return time, np.ascontiguousarray(traj[:, :, 3].T), capsized
         wave_at_g = np.zeros((nb, n_out))
         if waving:
             x_g = float(self.ship.lcg) - self.x_ref

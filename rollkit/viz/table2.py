@@ -325,7 +325,8 @@ def fig_traces(ds: xr.Dataset, test: int = 310, models: Sequence[str] = ("ikeda"
 
 
 def fig_vs_measured(ds: xr.Dataset, test: int, model: str = "decay", *, band_deg: float = 1.0,
-                    t_max_s: float | None = None, title: str = "") -> Figure:
+                    t_max_s: float | None = None, title: str = "", tank: xr.Dataset | None = None,
+                    tank_label: str = "virtual tank (synthetic)") -> Figure:
     """A simulated trace against the measured steady amplitude drawn as a band (the paper's Figs. 4–5).
 
     The measured time trace of the paper is not public: only its steady amplitude (Table 2) is
@@ -342,6 +343,12 @@ def fig_vs_measured(ds: xr.Dataset, test: int, model: str = "decay", *, band_deg
     t_max_s : float, optional
         Time axis end [s] (default the runs' end).
     title : str
+    tank : xarray.Dataset, optional
+        A virtual-tank record of the same test (``time`` [s], ``roll`` [rad];
+        :mod:`rollkit.lab.hull_tank`), drawn beside the simulation and labelled synthetic in the
+        figure itself.
+    tank_label : str
+        Its legend label (keep the word "synthetic").
 
     Returns
     -------
@@ -364,6 +371,11 @@ def fig_vs_measured(ds: xr.Dataset, test: int, model: str = "decay", *, band_deg
         for sign in (1, -1):
             ax.axhspan(sign * meas - band_deg, sign * meas + band_deg, color="0.55", alpha=0.35, lw=0,
                        label=f"measured steady amplitude ±{meas:.2f}° (Table 2)" if sign > 0 else None)
+        if tank is not None:
+            if "roll" not in tank or "time" not in tank.coords:
+                raise ValueError("fig_vs_measured: the tank record needs 'time' and 'roll'")
+            ax.plot(tank["time"].values, np.degrees(tank["roll"].values), color="0.25", lw=0.6, alpha=0.8,
+                    label=tank_label)
         ax.plot(t, y, color=COLORS.get(model), lw=0.9, label=f"simulated, {NAMES.get(model, model)} damping: A {amp:.1f}°")
         onset = float(r["onset_time"])
         if np.isfinite(onset):
@@ -372,7 +384,10 @@ def fig_vs_measured(ds: xr.Dataset, test: int, model: str = "decay", *, band_deg
                 transform=ax.transAxes, ha="right", va="bottom", fontsize=7.5,
                 bbox=dict(boxstyle="round", fc="white", ec="0.6"))
         ax.set_xlim(0, float(t[-1]) if t_max_s is None else min(float(t_max_s), float(t[-1])))
-        lim = 10.0 * math.ceil(max(meas + band_deg, float(np.max(np.abs(y))), 20.0) / 10.0 + 0.5)
+        top = float(np.max(np.abs(y)))
+        if tank is not None:
+            top = max(top, float(np.nanmax(np.abs(np.degrees(tank["roll"].values)))))
+        lim = 10.0 * math.ceil(max(meas + band_deg, top, 20.0) / 10.0 + 0.5)
         ax.set_ylim(-lim, lim)
         ax.set_xlabel("time [s]")
         ax.set_ylabel("roll [deg]")

@@ -1,0 +1,105 @@
+"""Hull-level cases for the confusion matrix of the hull diagnosis: what is hidden, drawn from a seed.
+
+Every case is a C11 campaign (:mod:`rollkit.lab.hull_tank`) on top of a **base truth** — by
+default the Table 2-calibrated restoring (:func:`rollkit.lab.hull_tank.c11_table2_truth`), which
+the analyst is given as the starting model — with
+
+- always, nuisances the decays are meant to absorb: Ikeda's damping scaled by U(0.85, 1.2) and a
+  roll noise of U(0.03, 0.08)°;
+- one **effect** (:data:`IN_MENU` — the diagnosis has a candidate for it; :data:`OUT_OF_MENU` —
+  it has none), two in-menu effects at once (``"two_effects"``), or none (``"none"``).
+
+Magnitudes and signs are drawn from the seed (:data:`MAGNITUDES`). The truth never enters the
+records; :func:`draw_hull_case` returns it beside them for scoring.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from rollkit.dynamics.restoring import RestoringChange
+from rollkit.lab.hull_tank import HullInstrument, HullTruth
+
+__all__ = ["IN_MENU", "OUT_OF_MENU", "MAGNITUDES", "draw_hull_case"]
+
+#: Effects with a candidate of the same name in :data:`rollkit.analysis.hull_diagnosis.CANDIDATES`.
+IN_MENU = ("damping_large_amplitude", "bilge_keel", "kg", "static_heel", "gm_modulation", "mean_gm_shift",
+           "gz_shape", "sensor_delay")
+#: Effects without a candidate: a roll inertia off the ship file, a damping that differs in waves
+#: from calm water, a wave probe ahead of G.
+OUT_OF_MENU = ("inertia", "damping_in_waves", "probe_offset")
+#: Magnitude ranges (absolute value; the sign is drawn where both make sense).
+MAGNITUDES = {"damping_large_amplitude": (1.0, 3.0, False), "bilge_keel": (0.4, 0.7, True),
+              "kg": (0.08, 0.2, True), "static_heel": (0.05, 0.15, True), "gm_modulation": (0.2, 0.4, True),
+              "mean_gm_shift": (0.5, 1.0, True), "gz_shape": (0.15, 0.3, True), "sensor_delay": (0.5, 2.0, False),
+              "inertia": (0.08, 0.15, True), "damping_in_waves": (0.3, 0.8, False),
+              "probe_offset": (10.0, 30.0, True)}
+
+
+def _magnitude(rng: np.random.Generator, effect: str) -> float:
+    lo, hi, signed = MAGNITUDES[effect]
+    m = float(rng.uniform(lo, hi))
+    return m * float(rng.choice([-1.0, 1.0])) if signed else m
+
+
+def _apply(truth: HullTruth, ins: HullInstrument, effect: str, m: float) -> tuple[HullTruth, HullInstrument]:
+    r = truth.restoring
+    if effect == "damping_large_amplitude":
+        return dataclasses.replace(truth, large_amplitude=m), ins
+    if effect == "bilge_keel":   # a factor: below 1 (m < 0: 1 - |m|) or above (1 + m)
+        return dataclasses.replace(truth, bilge_keel=1.0 + m), ins
+    if effect in ("kg", "static_heel", "gm_modulation", "mean_gm_shift", "gz_shape"):
+        name = {"kg": "kg_m", "static_heel": "heel_arm_m", "gm_modulation": "modulation",
+                "mean_gm_shift": "mean_shift", "gz_shape": "hardening"}[effect]
+        return dataclasses.replace(truth, restoring=r.combined(RestoringChange(**{name: m}))), ins
+    if effect == "sensor_delay":
+        return truth, dataclasses.replace(ins, sensor_delay_s=m)
+    if effect == "inertia":
+        return dataclasses.replace(truth, inertia=m), ins
+    if effect == "damping_in_waves":
+        return dataclasses.replace(truth, damping_in_waves=m), ins
+    if effect == "probe_offset":
+        return truth, dataclasses.replace(ins, probe_offset_m=m)
+    raise ValueError(f"unknown effect {effect!r}; known: {', '.join(IN_MENU + OUT_OF_MENU)}")
+
+
+def draw_hull_case(seed: int, effect: str | None = None, base: HullTruth | None = None) -> dict:
+    """Draw one case: ``{"truth", "instrument", "effects": [(name, magnitude)], "kind", "seed"}``.
+
+    Parameters
+    ----------
+    seed : int
+    effect : str, optional
+        An effect of :data:`IN_MENU` or :data:`OUT_OF_MENU`, ``"two_effects"``, ``"none"``; None:
+        drawn from the seed (a quarter none, a quarter two effects, the rest one effect).
+    base : HullTruth, optional
+        Base truth (default the C11 Table 2 calibration).
+    """
+    from rollkit.lab.hull_tank import c11_table2_truth
+
+    rng = np.random.default_rng(int(seed))
+    base = base if base is not None else c11_table2_truth()
+    truth = dataclasses.replace(base, damping_scale=float(rng.uniform(0.85, 1.2)), label="case")
+    ins = HullInstrument(noise_std_rad=math.radians(float(rng.uniform(0.03, 0.08))))
+    if effect is None:
+        u = rng.uniform()
+        effect = "none" if u < 0.25 else ("two_effects" if u < 0.5 else str(rng.choice(IN_MENU + OUT_OF_MENU)))
+    if effect == "none":
+        chosen = []
+    elif effect == "two_effects":
+        a, b = rng.choice(len(IN_MENU), size=2, replace=False)
+        chosen = [IN_MENU[int(a)], IN_MENU[int(b)]]
+    else:
+        chosen = [effect]
+    effects = []
+    for e in chosen:
+        m = _magnitude(rng, e)
+        truth, ins = _apply(truth, ins, e, m)
+        effects.append((e, m))
+    kind = "none" if not effects else ("two" if len(effects) == 2 else
+                                       ("in_menu" if effects[0][0] in IN_MENU else "out_of_menu"))
+    truth = dataclasses.replace(truth, label="+".join(e for e, _ in effects) or "none")
+    return {"truth": truth, "instrument": ins, "effects": effects, "kind": kind, "seed": int(seed)}

@@ -1,0 +1,162 @@
+"""Calibrate the hull diagnosis on synthetic no-effect campaigns: the model floors and the evidence threshold.
+
+For ``--cases`` C11 campaigns with nothing hidden (:func:`rollkit.lab.hull_cases.draw_hull_case` with
+``"none"``: the Table 2-calibrated truth and its nuisances, seeds ``--seed0`` ...; the confusion
+matrix uses other seeds) this script
+
+1. simulates the baseline and every candidate's grid once (:mod:`rollkit.analysis.hull_diagnosis`);
+2. sets each kind of observable's model floor ``σ_model`` so that the baseline's residuals have
+   unit variance on average: ``σ_model² = mean(d² − σ_record²)`` over the cases (amplitudes: an
+   absolute and a relative part, by least squares on ``d² − σ_record² = a² + b² A²``);
+3. with those floors, takes each case's best candidate score and sets the threshold to the
+   smallest whole number with at most 5 % of the no-effect cases above it.
+
+It prints the constants to paste into ``rollkit/analysis/hull_diagnosis.py`` and writes them
+with the score distribution to ``benchmarks/results/hull_calibration.json``.
+
+Usage: ``python scripts/calibrate_hull_diagnosis.py [--cases 30] [--seed0 5000] [--workers 2]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+_STATE: dict = {}
+
+
+def _setup():
+    if not _STATE:
+        from rollkit.hydrodynamics.cache import cached_radiation_model
+        from rollkit.lab.hull_tank import HullTank
+        from rollkit.ship import load_ship
+
+        path = ROOT / "data" / "c11" / "ship.json"
+        ship = load_ship(path)
+        rad = cached_radiation_model(ship, path, 0.0)
+        _STATE.update(ship=ship, tank=HullTank(ship, rad), rad=rad)
+    return _STATE
+
+
+def one_case(seed: int) -> dict:
+    """Measured and predicted observables of one no-effect campaign."""
+    from rollkit.analysis import hull_diagnosis as hd
+
+    from rollkit.lab.hull_cases import draw_hull_case
+    from rollkit.lab.hull_tank import c11_table2_truth
+
+    st = _setup()
+    case = draw_hull_case(seed, "none")
+    camp = st["tank"].campaign(case["truth"], case["instrument"], seed=seed)
+    dec, runs = camp.decay_records(), camp.runs()
+    model = hd.HullModel(st["ship"], st["rad"], dec, tank=st["tank"], base_restoring=c11_table2_truth().restoring)
+    period = 2 * math.pi / model.omega0
+    decays = [hd.read_decay(ds, period) for ds in dec]
+    x_g = float(st["ship"].lcg) - 0.5 * float(st["ship"].lpp_m)
+    rdata = [hd.read_run(r, x_g) for r in runs]
+    a_ref = max(float(np.max(np.abs(d.x_ext - np.median(d.x_ext)))) for d in decays)
+    m_runs = [hd._run_observation(r.time, r.roll, r.wave_phase, r.wave.encounter_frequency(0.0), 1e9) for r in rdata]
+    meas = hd.observe(rdata, m_runs, decays, [(d.t_ext, d.x_ext) for d in decays])
+    base = hd._simulate(model, [hd.Variant()], rdata, decays, a_ref, meas, duration=1200.0)[0].obs
+    grids = {}
+    for name, (_p, _u, grid) in hd.CANDIDATES.items():
+        if name == "rung":
+            continue
+        preds = hd._simulate(model, [hd.variant_for(name, v) for v in grid], rdata, decays, a_ref, meas,
+                             duration=1200.0)
+        grids[name] = [p.obs.values.tolist() for p in preds]
+    return {"seed": seed, "kinds": meas.kinds, "meas": meas.values.tolist(), "sigma_record": meas.sigma_record.tolist(),
+            "base": base.values.tolist(), "grids": grids}
+
+
+def floors_from(cases: list[dict]) -> dict[str, float]:
+    from rollkit.analysis import hull_diagnosis as hd
+
+    acc: dict[str, list] = {}
+    for c in cases:
+        m, b, s = (np.array(c[k], float) for k in ("meas", "base", "sigma_record"))
+        d = b - m
+        for i, k in enumerate(c["kinds"]):
+            if k == "phase":
+                d[i] = (d[i] + 0.5 * math.pi) % math.pi - 0.5 * math.pi
+            if np.isfinite(d[i]):
+                acc.setdefault(k, []).append((d[i], s[i], m[i]))
+    floors = dict(hd.FLOORS)
+    for k, rows in acc.items():
+        arr = np.array(rows)
+        excess = arr[:, 0] ** 2 - arr[:, 1] ** 2
+        if k == "amplitude":
+            A = np.column_stack([np.ones(len(arr)), arr[:, 2] ** 2])
+            coef, *_ = np.linalg.lstsq(A, excess, rcond=None)
+            floors["amplitude"] = math.sqrt(max(coef[0], (math.radians(0.05)) ** 2))
+            floors["amplitude_rel"] = math.sqrt(max(coef[1], 0.005 ** 2))
+        else:
+            floors[k] = math.sqrt(max(float(np.mean(excess)), 1e-12))
+    return floors
+
+
+def scores_with(cases: list[dict], floors: dict[str, float]) -> list[float]:
+    from rollkit.analysis import hull_diagnosis as hd
+
+    best = []
+    for c in cases:
+        meas = hd.Observations(np.array(c["meas"]), np.array(c["sigma_record"]), c["kinds"], [""] * len(c["kinds"]),
+                               *(np.zeros(0),) * 5)
+        sig = hd._sigma(meas, floors)
+
+        def chi(v):
+            o = hd.Observations(np.array(v, float), sig, c["kinds"], [], *(np.zeros(0),) * 5)
+            return float(np.sum(hd._residuals(meas, o, sig) ** 2))
+
+        cb = chi(c["base"])
+        n = len(c["meas"])
+        best.append(max(cb - min(chi(v) for v in g) - math.log(n) for g in c["grids"].values()))
+    return best
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--cases", type=int, default=30)
+    ap.add_argument("--seed0", type=int, default=5000)
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results" / "hull_calibration.json"))
+    args = ap.parse_args(argv)
+    t0 = time.perf_counter()
+    seeds = list(range(args.seed0, args.seed0 + args.cases))
+    if args.workers > 1:
+        with ProcessPoolExecutor(args.workers) as ex:
+            cases = list(ex.map(one_case, seeds))
+    else:
+        cases = [one_case(s) for s in seeds]
+    floors = floors_from(cases)
+    scores = scores_with(cases, floors)
+    q95 = float(np.quantile(scores, 0.95))
+    threshold = 1.0   # the smallest whole score above which at most 5 % of the no-effect cases lie
+    while float(np.mean(np.array(scores) > threshold)) > 0.05:
+        threshold += 1.0
+    fp = float(np.mean(np.array(scores) > threshold))
+    out = {"cases": args.cases, "seeds": [seeds[0], seeds[-1]], "floors": floors, "threshold": threshold,
+           "best_scores": scores, "false_positive_rate_in_sample": fp, "wall_s": time.perf_counter() - t0}
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(args.out).with_suffix(".tmp")
+    tmp.write_text(json.dumps(out, indent=1) + "\n", encoding="utf-8")
+    os.replace(tmp, args.out)
+    print("FLOORS =", {k: float(f"{v:.4g}") for k, v in floors.items()})
+    print(f"EVIDENCE_THRESHOLD = {threshold} (95th percentile of the best no-effect score {q95:.2f}; "
+          f"in-sample rate above it {fp:.3f}); {out['wall_s']:.0f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
