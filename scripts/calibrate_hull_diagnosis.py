@@ -12,7 +12,7 @@ matrix uses other seeds) this script
    smallest whole number with at most 5 % of the no-effect cases above it.
 
 It prints the constants to paste into ``rollkit/analysis/hull_diagnosis.py`` and writes them
-with the score distribution to ``benchmarks/results/hull_calibration.json``.
+with the score distribution to ``data/diagnosis/hull_calibration.json``.
 
 Usage: ``python scripts/calibrate_hull_diagnosis.py [--cases 30] [--seed0 5000] [--workers 2]``
 """
@@ -95,7 +95,9 @@ def floors_from(cases: list[dict]) -> dict[str, float]:
     floors = dict(hd.FLOORS)
     for k, rows in acc.items():
         arr = np.array(rows)
-        excess = arr[:, 0] ** 2 - arr[:, 1] ** 2
+        rel = hd.RELATIVE_FLOORS.get(k)
+        rel_v = 0.0 if rel is None or isinstance(rel, str) else rel
+        excess = arr[:, 0] ** 2 - arr[:, 1] ** 2 - (rel_v * arr[:, 2]) ** 2
         if k == "amplitude":
             A = np.column_stack([np.ones(len(arr)), arr[:, 2] ** 2])
             coef, *_ = np.linalg.lstsq(A, excess, rcond=None)
@@ -130,7 +132,7 @@ def main(argv=None) -> int:
     ap.add_argument("--cases", type=int, default=30)
     ap.add_argument("--seed0", type=int, default=5000)
     ap.add_argument("--workers", type=int, default=2)
-    ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results" / "hull_calibration.json"))
+    ap.add_argument("--out", default=str(ROOT / "data" / "diagnosis" / "hull_calibration.json"))
     args = ap.parse_args(argv)
     t0 = time.perf_counter()
     seeds = list(range(args.seed0, args.seed0 + args.cases))

@@ -15,8 +15,9 @@ the roll axis), :func:`diagnose_hull`
 3. scores them in one **Gaussian likelihood**: each observable's standard deviation is
    ``sqrt(σ_record² + σ_model²)`` — ``σ_record`` estimated from the record itself (scatter of the
    extrema, the steady-state fit's standard errors), ``σ_model`` a model-tolerance floor per kind
-   of observable calibrated on synthetic no-effect campaigns (:data:`FLOORS`); decays and runs
-   enter the same sum, each with its own noise;
+   of observable calibrated on synthetic no-effect campaigns (:data:`FLOORS`) with a relative
+   part fixed by design (:data:`RELATIVE_FLOORS`); decays and runs enter the same sum, each with
+   its own noise (the onset is reported and enters the gain, not the likelihood);
 4. fits every **candidate cause** (:data:`CANDIDATES`, one parameter each, or none for a rung
    too low) by batched simulation on a grid and a parabolic refinement; its evidence is
    ``score = 2 Δlog L − k ln n`` (the BIC difference against the baseline, ``k`` fitted
@@ -72,15 +73,14 @@ CANDIDATES: dict[str, tuple[str | None, str, np.ndarray]] = {
 }
 #: Model-tolerance floors σ_model per kind of observable (calibrated on no-effect campaigns,
 #: ``scripts/calibrate_hull_diagnosis.py``): amplitude [rad] and relative, phase [rad], mean
-#: [rad], log onset [1], decay offset [rad], period [s], log decrement [1].
+#: [rad], decay offset [rad], period [s], log decrement [1].
 #: Calibrated on 30 no-effect C11 campaigns (seeds 5000-5029, 2026-12-16): the decay observables'
 #: floors came out below their record noise (the 1e-6 are the script's lower bound).
-FLOORS = {"amplitude": 0.0008727, "amplitude_rel": 0.1099, "phase": 0.1473, "mean": 3.751e-05, "onset": 0.09776,
+FLOORS = {"amplitude": 0.0008727, "amplitude_rel": 0.1099, "phase": 0.1473, "mean": 3.751e-05,
           "decay_offset": 1e-06, "decay_period": 1e-06, "decay_decrement": 1e-06}
 #: Score a cause needs to be named (calibrated: the smallest whole score with at most 5 % of the
-#: 30 no-effect calibration campaigns above it — one of 30, 3.3 %; their best scores: median
-#: 1.3, 90th percentile 3.3, the two largest 15.7 and 28.3).
-EVIDENCE_THRESHOLD = 16.0
+#: 30 no-effect calibration campaigns above it — one of 30, 3.3 %).
+EVIDENCE_THRESHOLD = 15.0
 #: Below this p-value of the best model's χ² the answer is ``unexplained``.
 UNEXPLAINED_P = 1e-3
 #: Runs below this steady amplitude show no parametric roll (no phase, no onset) [rad].
@@ -257,7 +257,8 @@ def observe(runs: Sequence[RunData], run_obs: Sequence, decays: Sequence[DecayDa
             a, s_a, ph, s_ph = float(st.amplitude), float(st.amplitude_std), float(st.phase), float(st.phase_std)
             mean, s_m, settled, cap = float(st.mean), float(st.amplitude_std), bool(st.settled), False
             onset = float(st.onset_time) if st.onset_found else np.nan
-        amp.append(a), ons.append(onset), pha.append(ph), caps.append(cap), sett.append(settled)
+        ons.append(onset + onset_shift if np.isfinite(onset) else onset)
+        amp.append(a), pha.append(ph), caps.append(cap), sett.append(settled)
         vals.append(a), sig.append(s_a), kinds.append("amplitude"), owner.append(r.file)
         if r.amplitude_only is not None:
             continue
@@ -269,10 +270,8 @@ def observe(runs: Sequence[RunData], run_obs: Sequence, decays: Sequence[DecayDa
         if grown:
             p = ph + (phase_shift[j] if np.ndim(phase_shift) else phase_shift) if np.isfinite(ph) else np.nan
             vals.append(p), sig.append(s_ph if np.isfinite(s_ph) else 0.0), kinds.append("phase"), owner.append(r.file)
-            with_onset = np.isfinite(onset) if measured is None else np.isfinite(measured.run_onset[j])
-            if with_onset:
-                o = np.log(onset + onset_shift) if np.isfinite(onset) and onset + onset_shift > 0 else np.nan
-                vals.append(o), sig.append(0.0), kinds.append("onset"), owner.append(r.file)
+            # the onset is reported and scored in the gain, not in the likelihood: near the
+            # stability boundary it moves by a factor for a small change of any parameter
     for d, (te, xe) in zip(decays, decay_ext):
         if te.size >= 3:
             v, s = _decay_observables(te, xe)
@@ -285,10 +284,19 @@ def observe(runs: Sequence[RunData], run_obs: Sequence, decays: Sequence[DecayDa
                         np.array(pha), np.array(caps), np.array(sett))
 
 
+#: Relative model tolerances (fixed by design, not calibrated): a model error that grows with the
+#: quantity — the mean heel and the decay offset as the amplitudes (``amplitude_rel``), the decay
+#: period by 0.2 % and the decrement by 5 % of their values.
+RELATIVE_FLOORS = {"mean": "amplitude_rel", "decay_offset": "amplitude_rel", "decay_period": 0.002,
+                   "decay_decrement": 0.05, "amplitude": "amplitude_rel"}
+
+
 def _sigma(meas: Observations, floors: dict[str, float]) -> np.ndarray:
+    """Each observable's standard deviation: record noise, absolute and relative model floors."""
     fl = np.array([floors[k] for k in meas.kinds])
-    amp = np.array([k == "amplitude" for k in meas.kinds])
-    fl = np.where(amp, np.hypot(fl, floors["amplitude_rel"] * np.abs(meas.values)), fl)
+    rel = np.array([0.0 if k not in RELATIVE_FLOORS else (floors[RELATIVE_FLOORS[k]] if isinstance(
+        RELATIVE_FLOORS[k], str) else RELATIVE_FLOORS[k]) for k in meas.kinds])
+    fl = np.hypot(fl, rel * np.abs(np.nan_to_num(meas.values)))
     return np.hypot(meas.sigma_record, fl)
 
 
@@ -647,7 +655,7 @@ def diagnose_hull(ship: Ship, decay_records: Sequence[xr.Dataset], runs: Sequenc
         cause = "unexplained"
     final_obs = named.prediction.obs if named else base.obs
     r = _residuals(meas, final_obs, sigma)
-    order = np.argsort(-np.abs(r))[:5]
+    order = np.argsort(-np.abs(r))[:10]
     remaining = [{"observable": meas.kinds[i], "record": meas.owner[i], "residual_sigma": float(r[i])}
                  for i in order if abs(r[i]) > 3]
     # confirmation on the rung asked for
@@ -724,11 +732,62 @@ def _gain(model, named, rdata, decays, a_ref, meas, sigma, base, duration, do_lo
         return None if not (np.isfinite(rb) and np.isfinite(rx)) else rb / max(rx, 1e-9)
 
     grown = meas.run_amplitude >= GROWN_RAD
-    on_b = np.where(grown, np.log(base.obs.run_onset) - np.log(meas.run_onset), np.nan)
-    on_x = np.where(grown, np.log(ext_on) - np.log(meas.run_onset), np.nan)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        on_b = np.where(grown, np.log(base.obs.run_onset) - np.log(meas.run_onset), np.nan)
+        on_x = np.where(grown, np.log(ext_on) - np.log(meas.run_onset), np.nan)
     ph_b = (base.obs.run_phase - meas.run_phase + 0.5 * math.pi) % math.pi - 0.5 * math.pi
     ph_x = (ext_ph - meas.run_phase + 0.5 * math.pi) % math.pi - 0.5 * math.pi
     out["onset_gain"] = ratio(on_b, on_x)
     out["phase_gain"] = ratio(np.where(grown, ph_b, np.nan), np.where(grown, ph_x, np.nan))
     out["_extended"] = ext_amp
     return out
+
+
+# -- the confusion matrix ------------------------------------------------------------------------
+
+#: Answers a confusion matrix has columns for (besides the candidates).
+ANSWERS_EXTRA = ("none", "unexplained")
+
+
+def confusion_summary(rows: Sequence[dict]) -> dict:
+    """Counts and rates of a confusion campaign (``scripts/hull_confusion.py``'s rows).
+
+    Returns
+    -------
+    dict
+        ``matrix`` {truth label: {answer: count}}; ``false_positive_rate`` (no-effect cases
+        naming a cause or "unexplained"), ``none_named_rate`` (no-effect cases naming a cause);
+        ``in_menu_correct`` (the one hidden effect named); ``two_effects_one_named`` (one of
+        the two named), ``two_effects_unexplained``; ``out_of_menu_unexplained`` and
+        ``out_of_menu_named`` (what they were taken for); ``gain_ratio_median`` over the cases
+        with a correct name; the counts behind each rate.
+    """
+    matrix: dict[str, dict[str, int]] = {}
+    for r in rows:
+        label = "+".join(e for e, _m in r["effects"]) if r["kind"] == "two" else (
+            r["effects"][0][0] if r["effects"] else "none")
+        label = "two effects" if r["kind"] == "two" else label
+        matrix.setdefault(label, {})
+        matrix[label][r["answer"]] = matrix[label].get(r["answer"], 0) + 1
+
+    def rate(sel, ok) -> tuple[float | None, int, int]:
+        chosen = [r for r in rows if sel(r)]
+        k = sum(1 for r in chosen if ok(r))
+        return (k / len(chosen) if chosen else None), k, len(chosen)
+
+    none = lambda r: r["kind"] == "none"  # noqa: E731
+    fp = rate(none, lambda r: r["answer"] != "none")
+    named = rate(none, lambda r: r["answer"] not in ANSWERS_EXTRA)
+    inm = rate(lambda r: r["kind"] == "in_menu", lambda r: r["answer"] == r["effects"][0][0])
+    two = rate(lambda r: r["kind"] == "two", lambda r: r["answer"] in [e for e, _ in r["effects"]])
+    two_u = rate(lambda r: r["kind"] == "two", lambda r: r["answer"] == "unexplained")
+    oom_u = rate(lambda r: r["kind"] == "out_of_menu", lambda r: r["answer"] == "unexplained")
+    oom_n = rate(lambda r: r["kind"] == "out_of_menu", lambda r: r["answer"] == "none")
+    gains = [r["gain"]["ratio"] for r in rows if r["kind"] == "in_menu" and r["answer"] == r["effects"][0][0]
+             and r["gain"].get("ratio") is not None]
+    return {"matrix": matrix, "false_positive_rate": fp[0], "false_positive": fp[1:],
+            "none_named_rate": named[0], "none_named": named[1:], "in_menu_correct": inm[0],
+            "in_menu": inm[1:], "two_effects_one_named": two[0], "two_effects": two[1:],
+            "two_effects_unexplained": two_u[0], "out_of_menu_unexplained": oom_u[0],
+            "out_of_menu_none": oom_n[0], "out_of_menu": oom_u[1:],
+            "gain_ratio_median": float(np.median(gains)) if gains else None, "cases": len(rows)}

@@ -743,6 +743,7 @@ def _diagnose_hull(args: argparse.Namespace) -> int:
     """``rollkit diagnose --ship``: the diagnosis on the hull (rollkit.analysis.hull_diagnosis)."""
     from rollkit.analysis import hull_diagnosis as hd
     from rollkit.core import io
+    from rollkit.ship import load_ship
 
     ship = load_ship(args.ship)
     decay_records = _read_decay(args.decay, args)

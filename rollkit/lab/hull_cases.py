@@ -33,7 +33,7 @@ IN_MENU = ("damping_large_amplitude", "bilge_keel", "kg", "static_heel", "gm_mod
 OUT_OF_MENU = ("inertia", "damping_in_waves", "probe_offset")
 #: Magnitude ranges (absolute value; the sign is drawn where both make sense).
 MAGNITUDES = {"damping_large_amplitude": (1.0, 3.0, False), "bilge_keel": (0.4, 0.7, True),
-              "kg": (0.08, 0.2, True), "static_heel": (0.05, 0.15, True), "gm_modulation": (0.2, 0.4, True),
+              "kg": (0.08, 0.2, True), "static_heel": (0.02, 0.06, True), "gm_modulation": (0.2, 0.4, True),
               "mean_gm_shift": (0.5, 1.0, True), "gz_shape": (0.15, 0.3, True), "sensor_delay": (0.5, 2.0, False),
               "inertia": (0.08, 0.15, True), "damping_in_waves": (0.3, 0.8, False),
               "probe_offset": (10.0, 30.0, True)}
@@ -84,6 +84,8 @@ def draw_hull_case(seed: int, effect: str | None = None, base: HullTruth | None 
     base = base if base is not None else c11_table2_truth()
     truth = dataclasses.replace(base, damping_scale=float(rng.uniform(0.85, 1.2)), label="case")
     ins = HullInstrument(noise_std_rad=math.radians(float(rng.uniform(0.03, 0.08))))
+    if effect not in (None, "none", "two_effects") and effect not in MAGNITUDES:
+        raise ValueError(f"unknown effect {effect!r}; known: {', '.join(IN_MENU + OUT_OF_MENU)}, two_effects, none")
     if effect is None:
         u = rng.uniform()
         effect = "none" if u < 0.25 else ("two_effects" if u < 0.5 else str(rng.choice(IN_MENU + OUT_OF_MENU)))
