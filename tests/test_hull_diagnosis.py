@@ -63,7 +63,9 @@ def test_a_kg_change_is_named_sized_and_gains_on_held_out_runs(setup):
     json.dumps(d, allow_nan=True)
     assert set(d) >= {"cause", "parameters", "evidence", "gain", "runs", "rung", "wall_s"}
     assert set(d["gain"]) >= {"ratio", "baseline_rms_deg", "extended_rms_deg", "onset_gain", "phase_gain"}
-    assert set(d["runs"][0]) == {"file", "measured_deg", "baseline_deg", "extended_deg", "baseline_capsized", "settled"}
+    assert set(d["runs"][0]) >= {"file", "measured_deg", "baseline_deg", "extended_deg", "baseline_capsized", "settled",
+                                 "measured_onset_s", "baseline_onset_s", "measured_phase_deg", "baseline_phase_deg"}
+    assert abs(d["runs"][0]["measured_mean_deg"]) < 0.5 and abs(d["runs"][0]["baseline_mean_deg"]) < 0.5
     assert {e["n_params"] for e in d["evidence"]} == {1}
 
 

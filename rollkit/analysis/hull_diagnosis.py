@@ -34,7 +34,8 @@ the roll axis), :func:`diagnose_hull`
 The candidate searches run on the ``gz`` rung (cheap: the GZ tables are computed once per wave
 and each candidate changes them linearly, :mod:`rollkit.dynamics.restoring`); with
 ``rung="3dof"`` or ``"6dof"`` the baseline and the named cause are re-simulated on that rung
-where the cause exists there (damping causes, KG) and the result says where it was confirmed.
+where the cause exists there (damping causes, the sensor delay, KG as a ship file with that KG)
+and the result says where it was confirmed.
 """
 
 from __future__ import annotations
@@ -132,6 +133,7 @@ class Observations:
     run_phase: np.ndarray
     run_capsized: np.ndarray
     run_settled: np.ndarray
+    run_mean: np.ndarray | None = None
 
 
 def _decay_observables(t: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -243,12 +245,13 @@ def observe(runs: Sequence[RunData], run_obs: Sequence, decays: Sequence[DecayDa
     (grown runs), so the vectors of measurement and prediction line up element by element.
     """
     vals, sig, kinds, owner = [], [], [], []
-    amp, ons, pha, caps, sett = [], [], [], [], []
+    amp, ons, pha, caps, sett, means = [], [], [], [], [], []
     for j, (r, st) in enumerate(zip(runs, run_obs)):
         if r.amplitude_only is not None and measured is None:
             a = r.amplitude_only
             vals.append(a), sig.append(r.amplitude_sigma), kinds.append("amplitude"), owner.append(r.file)
             amp.append(a), ons.append(np.nan), pha.append(np.nan), caps.append(False), sett.append(True)
+            means.append(np.nan)
             continue
         if st is None:  # capsized
             a, s_a, ph, s_ph, mean, s_m, onset, settled, cap = math.radians(80.0), 0.0, np.nan, 0.0, 0.0, 0.0, np.nan, \
@@ -258,7 +261,7 @@ def observe(runs: Sequence[RunData], run_obs: Sequence, decays: Sequence[DecayDa
             mean, s_m, settled, cap = float(st.mean), float(st.amplitude_std), bool(st.settled), False
             onset = float(st.onset_time) if st.onset_found else np.nan
         ons.append(onset + onset_shift if np.isfinite(onset) else onset)
-        amp.append(a), pha.append(ph), caps.append(cap), sett.append(settled)
+        amp.append(a), pha.append(ph), caps.append(cap), sett.append(settled), means.append(mean)
         vals.append(a), sig.append(s_a), kinds.append("amplitude"), owner.append(r.file)
         if r.amplitude_only is not None:
             continue
@@ -281,7 +284,7 @@ def observe(runs: Sequence[RunData], run_obs: Sequence, decays: Sequence[DecayDa
         kinds.extend(["decay_offset", "decay_period", "decay_period", "decay_decrement", "decay_decrement"])
         owner.extend([d.file] * 5)
     return Observations(np.array(vals, float), np.array(sig, float), kinds, owner, np.array(amp), np.array(ons),
-                        np.array(pha), np.array(caps), np.array(sett))
+                        np.array(pha), np.array(caps), np.array(sett), np.array(means, float))
 
 
 #: Relative model tolerances (fixed by design, not calibrated): a model error that grows with the
@@ -339,6 +342,18 @@ def variant_for(cause: str | None, value: float) -> Variant:
     return Variant(restoring=RestoringChange(**{name: float(value)}))
 
 
+def combined(a: Variant, b: Variant) -> Variant:
+    """Two variants at once (restoring changes and delays add, damping factors multiply)."""
+    return Variant(restoring=a.restoring.combined(b.restoring), damping_growth=a.damping_growth + b.damping_growth,
+                   bilge_keel=a.bilge_keel * b.bilge_keel, delay_s=a.delay_s + b.delay_s, rung=a.rung)
+
+
+def _near(grid: np.ndarray, value: float, n: int = 7) -> np.ndarray:
+    """The ``n`` values of ``grid`` and ``value`` nearest to ``value``, sorted."""
+    vals = np.unique(np.r_[grid, value])
+    return np.sort(vals[np.argsort(np.abs(vals - value))[:n]])
+
+
 class HullModel:
     """The analyst's model on the gz rung and its variants (module docstring, steps 1 and 4)."""
 
@@ -368,13 +383,16 @@ class HullModel:
         self._roll_damping_for = roll_damping_for
         self._hull: dict[str, HullSimulator] = {}
 
-    def simulator(self, rung: str):
+    def simulator(self, rung: str, kg_m: float = 0.0):
+        """The rung's simulator; on 3dof/6dof a KG change is a ship file with that KG (built once per value)."""
         if rung == "gz":
             return self.gz
-        if rung not in self._hull:
-            self._hull[rung] = HullSimulator(self.ship, rung, radiation_model=self.rad, capsize_angle_rad=self.capsize,
-                                             smith=True)
-        return self._hull[rung]
+        key = (rung, round(float(kg_m), 9))
+        if key not in self._hull:
+            ship = self.ship if not kg_m else dataclasses.replace(self.ship, kg_m=float(self.ship.kg_m) + float(kg_m))
+            self._hull[key] = HullSimulator(ship, rung, radiation_model=self.rad, capsize_angle_rad=self.capsize,
+                                            smith=True)
+        return self._hull[key]
 
     def base_damping(self, omega: float, rung: str = "gz") -> ViscousRollDamping:
         """The baseline viscous damping at a roll frequency (decay: the same at every frequency)."""
@@ -434,7 +452,13 @@ def _simulate(model: HullModel, variants: Sequence[Variant], runs: Sequence[RunD
         groups.setdefault(u.restoring, []).append(u)
     period = 2 * math.pi / model.omega0
     for restoring, members in groups.items():
-        sim = sim0.with_restoring(model.base_restoring.combined(restoring)) if rung == "gz" else sim0
+        if rung == "gz":
+            sim = sim0.with_restoring(model.base_restoring.combined(restoring))
+        else:
+            only_kg = dataclasses.replace(restoring, kg_m=0.0).is_identity and model.base_restoring.is_identity
+            if not only_kg:
+                raise ValueError(f"the {rung} rung takes a KG change only (no GZ correction hook)")
+            sim = model.simulator(rung, restoring.kg_m)
         if rung == "gz":
             for j in idx:
                 r = runs[j]
@@ -445,7 +469,8 @@ def _simulate(model: HullModel, variants: Sequence[Variant], runs: Sequence[RunD
                                               roll_damping=dampers, arrays=True)
                 for b, u in enumerate(members):
                     roll = rolls[b]
-                    run_obs[u][j] = _run_observation(t, roll, r.wave_phase, r.wave.encounter_frequency(0.0), model.capsize)
+                    run_obs[u][j] = _run_observation(t, roll, r.wave_phase, r.wave.encounter_frequency(0.0),
+                                                     model.capsize)
                     traces[u][j] = (t, roll)
         else:   # one batch: every (variant, run)
             pairs = [(u, j) for u in members for j in idx]
@@ -503,6 +528,9 @@ class Candidate:
     delta_loglik: float = 0.0
     prediction: Prediction | None = None
     grid_predictions: list[Prediction] | None = None
+    #: a pair of causes: the grid's variants and the two parameters' names and values
+    grid_variants: list[Variant] | None = None
+    pair: tuple[tuple[str, str, float], tuple[str, str, float]] | None = None
 
 
 @dataclass
@@ -556,7 +584,7 @@ def diagnose_hull(ship: Ship, decay_records: Sequence[xr.Dataset], runs: Sequenc
                   candidates: Sequence[str] | None = None, floors: dict[str, float] | None = None,
                   threshold: float | None = None, loo: bool = True, model: HullModel | None = None,
                   duration_s: float = 1200.0, progress: Callable[[str], None] | None = None,
-                  base_restoring: RestoringChange | None = None) -> HullDiagnosis:
+                  base_restoring: RestoringChange | None = None, pairs: bool = True) -> HullDiagnosis:
     """Diagnose what the hull simulation gets wrong against decays and runs (module docstring).
 
     Parameters
@@ -588,6 +616,11 @@ def diagnose_hull(ship: Ship, decay_records: Sequence[xr.Dataset], runs: Sequenc
     base_restoring : RestoringChange, optional
         The analyst's correction of the ship file's restoring (gz rung), e.g. the C11 campaign's
         (:func:`rollkit.lab.hull_tank.c11_table2_truth`); candidates are changes on top of it.
+    pairs : bool
+        When the best single cause leaves residuals the noise model rejects, also fit the best
+        cause together with each other candidate (7 values of the first × the partner's grid);
+        the pair is named ``"a+b"`` when its score beats the single cause's by more than the
+        threshold.
     """
     start = _time.perf_counter()
     if rung not in ("gz", "3dof", "6dof"):
@@ -602,6 +635,9 @@ def diagnose_hull(ship: Ship, decay_records: Sequence[xr.Dataset], runs: Sequenc
     if model is None:
         radiation = radiation if radiation is not None else RadiationModel.from_ship(ship, 0.0)
         model = HullModel(ship, radiation, decay_records, roll_damping=roll_damping, base_restoring=base_restoring)
+    if "rung" in names and not model.base_restoring.is_identity:
+        names.remove("rung")   # the 3dof rung has no hook for the base correction
+        say("candidate rung left out: the 3dof rung cannot take the base restoring correction")
     period = 2 * math.pi / model.omega0
     decays = [read_decay(ds, period) for ds in decay_records]
     x_g = float(ship.lcg) - 0.5 * float(ship.lpp_m)
@@ -647,6 +683,14 @@ def diagnose_hull(ship: Ship, decay_records: Sequence[xr.Dataset], runs: Sequenc
     cands.sort(key=lambda c: -c.score)
     best = cands[0] if cands else None
     named = best if best is not None and best.score > threshold else None
+    if pairs and named is not None and named.parameter is not None:
+        p_single = float(stats.chi2.sf(named.chi2, max(n_obs - 1, 1)))
+        if p_single < UNEXPLAINED_P:   # one cause leaves too much: the best two at once
+            pair = _best_pair(model, cands, rdata, decays, a_ref, meas, sigma, chi_base, n_obs, duration_s)
+            if pair is not None and pair.score > named.score + threshold:
+                cands.insert(0, pair)
+                named = pair
+                say(f"pair {pair.cause}: score {pair.score:.1f}")
     chi_final = named.chi2 if named else chi_base
     dof = max(n_obs - (named.n_params if named else 0), 1)
     p_value = float(stats.chi2.sf(chi_final, dof))
@@ -661,8 +705,8 @@ def diagnose_hull(ship: Ship, decay_records: Sequence[xr.Dataset], runs: Sequenc
     # confirmation on the rung asked for
     confirmed_on = "gz"
     if rung != "gz":
-        confirmable = cause in ("none", "unexplained") or (named and named.cause in
-                                                           ("damping_large_amplitude", "bilge_keel", "sensor_delay"))
+        confirmable = model.base_restoring.is_identity and (cause in ("none", "unexplained") or (
+            named and named.cause in ("damping_large_amplitude", "bilge_keel", "sensor_delay", "kg")))
         if confirmable:
             v = variant_for(named.cause if named else None, named.value if named else 0.0)
             v = dataclasses.replace(v, rung=rung)
@@ -671,7 +715,8 @@ def diagnose_hull(ship: Ship, decay_records: Sequence[xr.Dataset], runs: Sequenc
                 named.prediction = _simulate(model, [v], rdata, decays, a_ref, meas, duration=duration_s)[0]
             confirmed_on = rung
         else:
-            confirmed_on = f"gz (the {rung} rung has no hook for a {named.cause} change)"
+            what = "a base restoring correction" if not model.base_restoring.is_identity else f"a {named.cause} change"
+            confirmed_on = f"gz (the {rung} rung has no hook for {what})"
     # leave-one-out gain
     final_rung = rung if confirmed_on == rung else "gz"
     gain = _gain(model, named, rdata, decays, a_ref, meas, sigma, base, duration_s, loo and named is not None,
@@ -679,15 +724,30 @@ def diagnose_hull(ship: Ship, decay_records: Sequence[xr.Dataset], runs: Sequenc
     say("gain: " + (f"ratio {gain['ratio']:.2f}" if gain.get("ratio") is not None else "none"))
     ext = gain.pop("_extended", None)
     run_rows = []
+
+    def deg(x):
+        return None if not np.isfinite(x) else math.degrees(float(x))
+
+    def sec(x):
+        return None if not np.isfinite(x) else float(x)
+
     for j, rd in enumerate(rdata):
-        run_rows.append({"file": rd.file, "measured_deg": math.degrees(meas.run_amplitude[j]),
-                         "baseline_deg": math.degrees(base.obs.run_amplitude[j]),
+        m, b = meas, base.obs
+        run_rows.append({"file": rd.file, "measured_deg": math.degrees(m.run_amplitude[j]),
+                         "baseline_deg": math.degrees(b.run_amplitude[j]),
                          "extended_deg": None if ext is None else math.degrees(ext[j]),
-                         "baseline_capsized": bool(base.obs.run_capsized[j]),
-                         "settled": bool(meas.run_settled[j])})
-    evidence = [{"cause": c.cause, "parameter": c.parameter, "value": c.value, "delta_loglik": c.delta_loglik,
+                         "baseline_capsized": bool(b.run_capsized[j]), "settled": bool(m.run_settled[j]),
+                         # what else the baseline gets wrong (None: not measured, or not grown)
+                         "measured_onset_s": sec(m.run_onset[j]), "baseline_onset_s": sec(b.run_onset[j]),
+                         "measured_phase_deg": deg(m.run_phase[j]), "baseline_phase_deg": deg(b.run_phase[j]),
+                         "measured_mean_deg": deg(m.run_mean[j]), "baseline_mean_deg": deg(b.run_mean[j])})
+    evidence = [{"cause": c.cause, "parameter": c.parameter, "value": c.value,
+                 **({"values": {name: value for _c, name, value in c.pair}} if c.pair else {}),
+                 "delta_loglik": c.delta_loglik,
                  "n_params": c.n_params, "score": c.score} for c in cands]
     params = {named.parameter: named.value} if named and named.parameter else {}
+    if named is not None and named.pair is not None:
+        params = {name: value for _c, name, value in named.pair}
     fit = model.fit
     return HullDiagnosis(cause, params, evidence, gain, run_rows, rung, _time.perf_counter() - start,
                          {"baseline": chi_base, "final": chi_final, "n_obs": n_obs, "p_value": p_value,
@@ -695,6 +755,34 @@ def diagnose_hull(ship: Ship, decay_records: Sequence[xr.Dataset], runs: Sequenc
                          remaining, confirmed_on,
                          {"omega0": float(fit.omega0), **{k: float(v) for k, v in dict(fit.damping.coef).items()}},
                          base.obs, named.prediction.obs if named else None, meas)
+
+
+def _best_pair(model, cands, rdata, decays, a_ref, meas, sigma, chi_base, n_obs, duration) -> Candidate | None:
+    """The best of the first candidate paired with each other one (module docstring, step 5).
+
+    The first cause's grid is narrowed to the seven values nearest its single fit, the partner's
+    is taken whole (its optimum moves once the first is in).
+    """
+    singles = [c for c in cands if c.parameter is not None]
+    if len(singles) < 2:
+        return None
+    first, best = singles[0], None
+    for other in singles[1:]:
+        g1, g2 = _near(first.grid, first.value), other.grid
+        values = [(a, b) for a in g1 for b in g2]
+        variants = [combined(variant_for(first.cause, a), variant_for(other.cause, b)) for a, b in values]
+        preds = _simulate(model, variants, rdata, decays, a_ref, meas, duration=duration)
+        chi = np.array([_chi2(meas, p.obs, sigma) for p in preds])
+        i = int(np.argmin(chi))
+        c = Candidate(f"{first.cause}+{other.cause}", None, 0.0, float(chi[i]), np.arange(len(values)), chi, 2,
+                      prediction=preds[i], grid_predictions=preds, grid_variants=variants,
+                      pair=((first.cause, first.parameter, float(values[i][0])),
+                            (other.cause, other.parameter, float(values[i][1]))))
+        c.delta_loglik = 0.5 * (chi_base - c.chi2)
+        c.score = 2 * c.delta_loglik - 2 * math.log(n_obs)
+        if best is None or c.score > best.score:
+            best = c
+    return best
 
 
 def _rms(x: np.ndarray) -> float:
@@ -714,7 +802,10 @@ def _gain(model, named, rdata, decays, a_ref, meas, sigma, base, duration, do_lo
     owners = np.array(meas.owner)
     for j, rd in enumerate(rdata):
         mask = owners != rd.file
-        if named.parameter is None:
+        if named.grid_variants is not None:   # a pair: the best grid point without run j
+            chi = [_chi2(meas, p.obs, sigma, mask) for p in named.grid_predictions]
+            v = named.grid_variants[int(np.argmin(chi))]
+        elif named.parameter is None:
             v = variant_for(named.cause, 0.0)
         else:   # refit on the other runs and the decays: the grid's predictions without run j
             chi = [_chi2(meas, p.obs, sigma, mask) for p in named.grid_predictions]
@@ -757,8 +848,8 @@ def confusion_summary(rows: Sequence[dict]) -> dict:
     dict
         ``matrix`` {truth label: {answer: count}}; ``false_positive_rate`` (no-effect cases
         naming a cause or "unexplained"), ``none_named_rate`` (no-effect cases naming a cause);
-        ``in_menu_correct`` (the one hidden effect named); ``two_effects_one_named`` (one of
-        the two named), ``two_effects_unexplained``; ``out_of_menu_unexplained`` and
+        ``in_menu_correct`` (the one hidden effect named); ``two_effects_one_named`` (at least
+        one of the two named), ``two_effects_both_named`` (the pair), ``two_effects_unexplained``; ``out_of_menu_unexplained`` and
         ``out_of_menu_named`` (what they were taken for); ``gain_ratio_median`` over the cases
         with a correct name; the counts behind each rate.
     """
@@ -779,7 +870,11 @@ def confusion_summary(rows: Sequence[dict]) -> dict:
     fp = rate(none, lambda r: r["answer"] != "none")
     named = rate(none, lambda r: r["answer"] not in ANSWERS_EXTRA)
     inm = rate(lambda r: r["kind"] == "in_menu", lambda r: r["answer"] == r["effects"][0][0])
-    two = rate(lambda r: r["kind"] == "two", lambda r: r["answer"] in [e for e, _ in r["effects"]])
+    def parts(answer: str) -> set[str]:
+        return set(answer.split("+"))
+
+    two = rate(lambda r: r["kind"] == "two", lambda r: bool(parts(r["answer"]) & {e for e, _ in r["effects"]}))
+    two_both = rate(lambda r: r["kind"] == "two", lambda r: parts(r["answer"]) == {e for e, _ in r["effects"]})
     two_u = rate(lambda r: r["kind"] == "two", lambda r: r["answer"] == "unexplained")
     oom_u = rate(lambda r: r["kind"] == "out_of_menu", lambda r: r["answer"] == "unexplained")
     oom_n = rate(lambda r: r["kind"] == "out_of_menu", lambda r: r["answer"] == "none")
@@ -788,6 +883,7 @@ def confusion_summary(rows: Sequence[dict]) -> dict:
     return {"matrix": matrix, "false_positive_rate": fp[0], "false_positive": fp[1:],
             "none_named_rate": named[0], "none_named": named[1:], "in_menu_correct": inm[0],
             "in_menu": inm[1:], "two_effects_one_named": two[0], "two_effects": two[1:],
+            "two_effects_both_named": two_both[0],
             "two_effects_unexplained": two_u[0], "out_of_menu_unexplained": oom_u[0],
             "out_of_menu_none": oom_n[0], "out_of_menu": oom_u[1:],
             "gain_ratio_median": float(np.median(gains)) if gains else None, "cases": len(rows)}

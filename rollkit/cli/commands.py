@@ -781,7 +781,13 @@ def _diagnose_hull(args: argparse.Namespace) -> int:
     for r in out["runs"]:
         ext = "" if r["extended_deg"] is None else f", extended {r['extended_deg']:.1f} deg (leave-one-out)"
         cap = " (baseline capsized)" if r["baseline_capsized"] else ""
-        print(f"  {r['file']}: measured {r['measured_deg']:.1f} deg, baseline {r['baseline_deg']:.1f} deg{cap}{ext}")
+        more = ""
+        if r.get("measured_onset_s") is not None:
+            b_on = "none" if r.get("baseline_onset_s") is None else f"{r['baseline_onset_s']:.0f} s"
+            more += f"; onset {r['measured_onset_s']:.0f} s vs {b_on}"
+        if r.get("measured_phase_deg") is not None and r.get("baseline_phase_deg") is not None:
+            more += f"; phase {r['measured_phase_deg']:.0f} vs {r['baseline_phase_deg']:.0f} deg"
+        print(f"  {r['file']}: measured {r['measured_deg']:.1f} deg, baseline {r['baseline_deg']:.1f} deg{cap}{ext}{more}")
     params = ", ".join(f"{k} = {v:.4g}" for k, v in out["parameters"].items())
     print(f"cause: {out['cause']}" + (f" ({params})" if params else "")
           + f"; chi2 {out['chi2']['baseline']:.1f} -> {out['chi2']['final']:.1f} for {out['chi2']['n_obs']} "

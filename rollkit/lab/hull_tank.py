@@ -17,15 +17,16 @@ through an instrument with its own faults. What a truth can hold (:class:`HullTr
 - the rung (``3dof``: the analyst's ``gz`` rung lacks heave–pitch dynamics);
 
 and the instrument (:class:`HullInstrument`): sample rate, roll and wave noise, a roll sensor
-delay, a wave probe offset from the roll axis and a probe gain error (the last two not on the
-menu). A :class:`HullCampaign` is one ship, one truth, one instrument and a test plan (by
+delay, a wave probe offset from the roll axis (not on the menu) and a probe gain error (the
+records carry the test plan's nominal wave, which the hull diagnosis uses, so the gain is
+written but does not reach it). A :class:`HullCampaign` is one ship, one truth, one instrument and a test plan (by
 default the paper's Table 2 waves and three decays); its records carry the test plan only.
 ``truth.json`` is written only when asked (:meth:`HullCampaign.write`).
 
 :func:`c11_table2_truth` is the C11 campaign's calibrated truth: the reconstruction with a
-softer GZ at large heel (``hardening = −0.8``), the mean GM change in waves reversed and doubled (``mean_shift = −3``)
-and a 40 % larger modulation; its steady amplitudes of the eight Table 2 tests (1200 s) are
-within 3.6° of the measured ones on average (:data:`C11_TRUTH_NOTE`).
+softer GZ at large heel (``hardening = −0.8``), the mean GM change in waves reversed and
+doubled (``mean_shift = −3``) and a 40 % larger modulation; its steady amplitudes of the eight
+Table 2 tests (1200 s) are within 3.6° of the measured ones on average (:data:`C11_TRUTH_NOTE`).
 
 Everything it writes is **synthetic**, and says so in every record (``synthetic: 1``).
 """
@@ -54,7 +55,7 @@ from rollkit.hydrostatics.pressure import station_wave
 from rollkit.ship import Ship
 
 __all__ = ["HullTruth", "HullInstrument", "HullTank", "HullCampaign", "c11_table2_truth", "table2_waves",
-           "C11_TRUTH_NOTE", "TRUTH_RUNGS"]
+           "write_c11_hull_case", "C11_TRUTH_NOTE", "HULL_CASE_DIR", "TRUTH_RUNGS"]
 
 #: Rungs a truth can run on.
 TRUTH_RUNGS = ("gz", "3dof")
@@ -434,3 +435,26 @@ class HullCampaign:
 def c11_table2_truth() -> HullTruth:
     """The C11 campaign's truth (:data:`C11_TRUTH_NOTE`)."""
     return HullTruth(restoring=RestoringChange(hardening=-0.8, mean_shift=-3.0, modulation=0.4), label="c11_table2")
+
+
+#: Default folder of :func:`write_c11_hull_case` (git-ignored).
+HULL_CASE_DIR = "work/c11_hull_case"
+
+
+def write_c11_hull_case(directory: str | os.PathLike = HULL_CASE_DIR, *, effect: str = "kg", seed: int = 7,
+                        with_truth: bool = False, ship_path: str | os.PathLike = "data/c11/ship.json") -> dict:
+    """Write a C11 hull case for ``rollkit diagnose --ship``: 3 decays and the 8 Table 2 runs, one hidden effect.
+
+    The truth is the reconstruction as the ship file has it (no base correction, so the command
+    line's baseline is the right starting model) with the effect and nuisances of
+    :func:`rollkit.lab.hull_cases.draw_hull_case`. ``truth.json`` only with ``with_truth``.
+    """
+    from rollkit.hydrodynamics.cache import cached_radiation_model
+    from rollkit.lab.hull_cases import draw_hull_case
+    from rollkit.ship import load_ship
+
+    ship = load_ship(ship_path)
+    tank = HullTank(ship, cached_radiation_model(ship, ship_path, 0.0))
+    case = draw_hull_case(seed, effect, base=HullTruth())
+    campaign = tank.campaign(case["truth"], case["instrument"], seed=seed)
+    return campaign.write(directory, with_truth=with_truth)
