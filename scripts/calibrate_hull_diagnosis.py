@@ -60,7 +60,7 @@ def one_case(seed: int) -> dict:
     case = draw_hull_case(seed, "none")
     camp = st["tank"].campaign(case["truth"], case["instrument"], seed=seed)
     dec, runs = camp.decay_records(), camp.runs()
-    model = hd.HullModel(st["ship"], st["rad"], dec, tank=st["tank"], base_restoring=c11_table2_truth().restoring)
+    model = hd.HullModel(st["ship"], st["rad"], dec, gz=st["tank"].base_simulator, base_restoring=c11_table2_truth().restoring)
     period = 2 * math.pi / model.omega0
     decays = [hd.read_decay(ds, period) for ds in dec]
     x_g = float(st["ship"].lcg) - 0.5 * float(st["ship"].lpp_m)

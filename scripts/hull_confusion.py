@@ -68,7 +68,7 @@ def run_case(job: tuple[int, str, bool]) -> dict:
         candidates = [c for c in hd.CANDIDATES if c != "rung"]
     camp = st["tank"].campaign(case["truth"], case["instrument"], seed=seed)
     dec, runs = camp.decay_records(), camp.runs()
-    model = hd.HullModel(st["ship"], st["rad"], dec, tank=st["tank"], base_restoring=base)
+    model = hd.HullModel(st["ship"], st["rad"], dec, gz=st["tank"].base_simulator, base_restoring=base)
     res = hd.diagnose_hull(st["ship"], dec, runs, model=model, candidates=candidates)
     out = res.to_dict()
     return {"seed": seed, "kind": case["kind"], "effects": [[e, float(m)] for e, m in case["effects"]],

@@ -47,7 +47,7 @@ def _diagnose(setup, truth, instrument=None, seed=11, candidates=FEW, **kw):
     ship, rad, tank, plan = setup
     camp = tank.campaign(truth, instrument or HullInstrument(), seed=seed, tests=plan, run_duration_s=900.0)
     dec, runs = camp.decay_records(), camp.runs()
-    model = hd.HullModel(ship, rad, dec, tank=tank)
+    model = hd.HullModel(ship, rad, dec, gz=tank.base_simulator)
     return hd.diagnose_hull(ship, dec, runs, model=model, candidates=candidates, duration_s=900.0, **kw), camp
 
 
@@ -94,7 +94,7 @@ def test_amplitude_only_runs_table2_style(setup):
     camp = tank.campaign(HullTruth(restoring=RestoringChange(kg_m=0.15)), seed=15, tests=plan, run_duration_s=900.0)
     amps = camp.true_amplitudes()
     runs = hd.amplitude_runs(amps, [w for _n, w in plan], sigma_rad=math.radians(1.0), names=[n for n, _ in plan])
-    model = hd.HullModel(ship, rad, camp.decay_records(), tank=tank)
+    model = hd.HullModel(ship, rad, camp.decay_records(), gz=tank.base_simulator)
     res = hd.diagnose_hull(ship, camp.decay_records(), runs, model=model, candidates=["kg", "damping_large_amplitude"],
                            duration_s=900.0)
     assert res.evidence[0]["cause"] == "kg"
@@ -112,7 +112,7 @@ def test_bad_runs_are_refused_with_the_file_named(setup):
         hd.read_run(run.assign_attrs(wave_height_m=3.0), 0.0)
     with pytest.raises(ValueError, match="unknown candidate"):
         hd.diagnose_hull(ship, camp.decay_records(), [run], model=hd.HullModel(ship, rad, camp.decay_records(),
-                                                                                tank=tank), candidates=["gremlins"])
+                                                                                gz=tank.base_simulator), candidates=["gremlins"])
 
 
 def test_cli_diagnose_on_the_hull(setup, tmp_path):

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from rollkit.dynamics.hull import GZSimulator, RegularWave
+from rollkit.dynamics.hull import RegularWave
 from rollkit.dynamics.restoring import RestoringChange
 from rollkit.hydrostatics.static import gz_in_waves
 from rollkit.lab.hull_cases import IN_MENU, OUT_OF_MENU, draw_hull_case
@@ -39,7 +39,6 @@ def tank(ship):
     return HullTank(ship, rad, gz_options={"heel_step_deg": 2.0, "n_crest": 16})
 
 
-TWO_TESTS = None
 
 
 def _plan(ship):

@@ -51,7 +51,7 @@ import xarray as xr
 from scipy import stats
 
 from rollkit.core.signals import find_extrema, steady_state, wave_parameters
-from rollkit.damping.roll import ViscousRollDamping, table_roll_damping
+from rollkit.damping.roll import ViscousRollDamping, ikeda_viscous_components, table_roll_damping
 from rollkit.dynamics.hull import GZSimulator, HullSimulator, RegularWave
 from rollkit.dynamics.restoring import RestoringChange
 from rollkit.hydrodynamics.retardation import RadiationModel
@@ -86,8 +86,10 @@ EVIDENCE_THRESHOLD = 15.0
 UNEXPLAINED_P = 1e-3
 #: Runs below this steady amplitude show no parametric roll (no phase, no onset) [rad].
 GROWN_RAD = math.radians(3.0)
-#: Initial heel of the analyst's decay re-simulation is the record's first extremum after release.
+#: Half cycles of a decay's early and late period and decrement.
 _HALF_CYCLES = 4
+#: Amplitudes of Ikeda's bilge-keel components in the ``bilge_keel`` candidate [rad] (1–60°).
+IKEDA_AMPLITUDES = np.radians(np.arange(1.0, 61.0, 1.0))
 
 
 # -- observables ---------------------------------------------------------------------------------
@@ -359,20 +361,19 @@ class HullModel:
 
     def __init__(self, ship: Ship, radiation: RadiationModel, decay_records: Sequence[xr.Dataset], *,
                  roll_damping: str = "decay", capsize_angle_rad: float = math.radians(80.0),
-                 tank: "HullTank | None" = None, base_restoring: RestoringChange | None = None) -> None:
+                 gz: GZSimulator | None = None, base_restoring: RestoringChange | None = None) -> None:
         from rollkit.analysis.decay import fit_decay
         from rollkit.analysis.table2 import decay_coefficients
         from rollkit.dynamics.ladder import roll_damping_for
-        from rollkit.lab.hull_tank import HullTank
-
         if roll_damping not in ("decay", "ikeda"):
             raise ValueError(f"roll_damping must be 'decay' or 'ikeda', got {roll_damping!r}")
         self.ship, self.rad, self.capsize = ship, radiation, float(capsize_angle_rad)
-        #: the tank shares the gz tables and Ikeda's components with the analysis (same ship only)
-        self._tank = tank if tank is not None else HullTank(ship, radiation, capsize_angle_rad=self.capsize)
-        if self._tank.ship is not ship:
-            raise ValueError("HullModel: the tank must hold the same ship")
-        self.gz = self._tank._gz
+        #: a gz simulator of this ship may be shared (its GZ tables are then computed once)
+        if gz is not None and gz.ship is not ship:
+            raise ValueError("HullModel: the gz simulator must be of the same ship")
+        self.gz = gz if gz is not None else GZSimulator(ship, radiation_model=radiation, smith=True,
+                                                        capsize_angle_rad=self.capsize)
+        self._ikeda: dict[float, tuple[np.ndarray, np.ndarray, float]] = {}
         #: the analyst's own correction of the hull's restoring (none: the ship file as it is)
         self.base_restoring = base_restoring if base_restoring is not None else RestoringChange()
         self.roll_damping = roll_damping
@@ -415,10 +416,11 @@ class HullModel:
         w = float(base.frequency or omega)
         nu = np.asarray(base.nu_e(amps, w), float)
         if v.bilge_keel != 1.0:
-            _rest, bk, inertia = self._tank.ikeda_components(omega)
-            from rollkit.lab.hull_tank import _AMPLITUDES
-
-            nu = nu + (v.bilge_keel - 1.0) * np.interp(amps, _AMPLITUDES, bk) * inertia / base.inertia_kg_m2
+            key = round(float(omega), 10)
+            if key not in self._ikeda:
+                self._ikeda[key] = ikeda_viscous_components(self.ship, self.rad, key, IKEDA_AMPLITUDES)
+            _rest, bk, inertia = self._ikeda[key]
+            nu = nu + (v.bilge_keel - 1.0) * np.interp(amps, IKEDA_AMPLITUDES, bk) * inertia / base.inertia_kg_m2
         nu = nu * (1.0 + v.damping_growth * np.maximum(amps / a_ref - 1.0, 0.0))
         return table_roll_damping(amps, np.maximum(nu, 0.0), w, base.inertia_kg_m2, label="variant")
 

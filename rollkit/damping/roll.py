@@ -160,6 +160,30 @@ def ikeda_roll_damping(ship, radiation, omega: float, speed_m_s: float = 0.0,
                               label=f"ikeda (viscous components at {float(omega):.4g} rad/s)")
 
 
+def ikeda_viscous_components(ship, radiation, omega: float,
+                             amplitudes_rad: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
+    """Ikeda's viscous roll damping at a roll frequency split in two: ``(ν_rest(A), ν_bilge_keel(A), inertia)``.
+
+    ``ν = B44 / (2 (I_xx + A44(ω)))`` [1/s] over ``amplitudes_rad``; "rest" is friction, eddy and
+    lift, "bilge keel" its three components (normal pressure, hull pressure, wave)
+    (:func:`rollkit.damping.ikeda.ship.ikeda_ship`, zero speed); the inertia [kg m²] is returned too.
+    """
+    from rollkit.damping.ikeda.ship import ikeda_ship
+
+    amp = np.asarray(amplitudes_rad, float)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RollkitWarning)
+        ds = ikeda_ship(ship, phi_a=amp, omega=[float(omega)], speed_m_s=[0.0])
+    inertia, _ = roll_inertia(ship, radiation, float(omega))
+
+    def part(names):
+        return sum(ds[n].isel(speed=0, omega=0).values for n in names) / (2.0 * inertia)
+
+    rest = part(("B44_friction", "B44_eddy", "B44_lift"))
+    bk = part(("B44_bilge_keel_normal", "B44_bilge_keel_hull", "B44_bilge_keel_wave"))
+    return np.maximum(rest, 0.0), np.maximum(bk, 0.0), inertia
+
+
 def table_roll_damping(amplitude_rad: np.ndarray, nu_e: np.ndarray, omega: float, inertia_kg_m2: float, *,
                        label: str) -> ViscousRollDamping:
     """Viscous roll damping from a curve ``ν_e(A)`` [1/s] per unit ``inertia_kg_m2`` at frequency ω.

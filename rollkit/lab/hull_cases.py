@@ -17,13 +17,14 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 
 import numpy as np
 
 from rollkit.dynamics.restoring import RestoringChange
-from rollkit.lab.hull_tank import HullInstrument, HullTruth
+from rollkit.lab.hull_tank import HullInstrument, HullTank, HullTruth
 
-__all__ = ["IN_MENU", "OUT_OF_MENU", "MAGNITUDES", "draw_hull_case"]
+__all__ = ["IN_MENU", "OUT_OF_MENU", "MAGNITUDES", "HULL_CASE_DIR", "draw_hull_case", "write_c11_hull_case"]
 
 #: Effects with a candidate of the same name in :data:`rollkit.analysis.hull_diagnosis.CANDIDATES`.
 IN_MENU = ("damping_large_amplitude", "bilge_keel", "kg", "static_heel", "gm_modulation", "mean_gm_shift",
@@ -105,3 +106,25 @@ def draw_hull_case(seed: int, effect: str | None = None, base: HullTruth | None 
                                        ("in_menu" if effects[0][0] in IN_MENU else "out_of_menu"))
     truth = dataclasses.replace(truth, label="+".join(e for e, _ in effects) or "none")
     return {"truth": truth, "instrument": ins, "effects": effects, "kind": kind, "seed": int(seed)}
+
+
+#: Default folder of :func:`write_c11_hull_case` (git-ignored).
+HULL_CASE_DIR = "work/c11_hull_case"
+
+
+def write_c11_hull_case(directory: str | os.PathLike = HULL_CASE_DIR, *, effect: str = "kg", seed: int = 7,
+                        with_truth: bool = False, ship_path: str | os.PathLike = "data/c11/ship.json") -> dict:
+    """Write a C11 hull case for ``rollkit diagnose --ship``: 3 decays and the 8 Table 2 runs, one hidden effect.
+
+    The truth is the reconstruction as the ship file has it (no base correction, so the command
+    line's baseline is the right starting model) with the effect and nuisances of
+    :func:`draw_hull_case`. ``truth.json`` only with ``with_truth``.
+    """
+    from rollkit.hydrodynamics.cache import cached_radiation_model
+    from rollkit.ship import load_ship
+
+    ship = load_ship(ship_path)
+    tank = HullTank(ship, cached_radiation_model(ship, ship_path, 0.0))
+    case = draw_hull_case(seed, effect, base=HullTruth())
+    campaign = tank.campaign(case["truth"], case["instrument"], seed=seed)
+    return campaign.write(directory, with_truth=with_truth)

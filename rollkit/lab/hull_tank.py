@@ -47,7 +47,7 @@ import xarray as xr
 from scipy.interpolate import CubicSpline
 
 from rollkit.core.io import write_csv
-from rollkit.damping.roll import ViscousRollDamping, roll_inertia, table_roll_damping
+from rollkit.damping.roll import ViscousRollDamping, ikeda_viscous_components, table_roll_damping
 from rollkit.dynamics.hull import GZSimulator, HullSimulator, RegularWave
 from rollkit.dynamics.restoring import RestoringChange
 from rollkit.hydrodynamics.retardation import RadiationModel
@@ -55,7 +55,7 @@ from rollkit.hydrostatics.pressure import station_wave
 from rollkit.ship import Ship
 
 __all__ = ["HullTruth", "HullInstrument", "HullTank", "HullCampaign", "c11_table2_truth", "table2_waves",
-           "write_c11_hull_case", "C11_TRUTH_NOTE", "HULL_CASE_DIR", "TRUTH_RUNGS"]
+           "C11_TRUTH_NOTE", "TRUTH_RUNGS"]
 
 #: Rungs a truth can run on.
 TRUTH_RUNGS = ("gz", "3dof")
@@ -235,23 +235,13 @@ class HullTank:
         """
         key = round(float(omega), 10)
         if key not in self._ikeda:
-            import warnings
-
-            from rollkit import RollkitWarning
-            from rollkit.damping.ikeda.ship import ikeda_ship
-
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", RollkitWarning)
-                ds = ikeda_ship(self.ship, phi_a=_AMPLITUDES, omega=[key], speed_m_s=[0.0])
-            inertia, _ = roll_inertia(self.ship, self.rad, key)
-
-            def part(names):
-                return sum(ds[n].isel(speed=0, omega=0).values for n in names) / (2.0 * inertia)
-
-            rest = part(("B44_friction", "B44_eddy", "B44_lift"))
-            bk = part(("B44_bilge_keel_normal", "B44_bilge_keel_hull", "B44_bilge_keel_wave"))
-            self._ikeda[key] = (np.maximum(rest, 0.0), np.maximum(bk, 0.0), inertia)
+            self._ikeda[key] = ikeda_viscous_components(self.ship, self.rad, key, _AMPLITUDES)
         return self._ikeda[key]
+
+    @property
+    def base_simulator(self) -> GZSimulator:
+        """The tank's gz simulator of the hull as reconstructed (share its tables: ``HullModel(gz=...)``)."""
+        return self._gz
 
     def truth_damping(self, truth: HullTruth, omega: float, *, in_waves: bool) -> ViscousRollDamping:
         """The truth's viscous roll damping at a roll frequency (Ikeda-shaped, module docstring)."""
@@ -436,25 +426,3 @@ def c11_table2_truth() -> HullTruth:
     """The C11 campaign's truth (:data:`C11_TRUTH_NOTE`)."""
     return HullTruth(restoring=RestoringChange(hardening=-0.8, mean_shift=-3.0, modulation=0.4), label="c11_table2")
 
-
-#: Default folder of :func:`write_c11_hull_case` (git-ignored).
-HULL_CASE_DIR = "work/c11_hull_case"
-
-
-def write_c11_hull_case(directory: str | os.PathLike = HULL_CASE_DIR, *, effect: str = "kg", seed: int = 7,
-                        with_truth: bool = False, ship_path: str | os.PathLike = "data/c11/ship.json") -> dict:
-    """Write a C11 hull case for ``rollkit diagnose --ship``: 3 decays and the 8 Table 2 runs, one hidden effect.
-
-    The truth is the reconstruction as the ship file has it (no base correction, so the command
-    line's baseline is the right starting model) with the effect and nuisances of
-    :func:`rollkit.lab.hull_cases.draw_hull_case`. ``truth.json`` only with ``with_truth``.
-    """
-    from rollkit.hydrodynamics.cache import cached_radiation_model
-    from rollkit.lab.hull_cases import draw_hull_case
-    from rollkit.ship import load_ship
-
-    ship = load_ship(ship_path)
-    tank = HullTank(ship, cached_radiation_model(ship, ship_path, 0.0))
-    case = draw_hull_case(seed, effect, base=HullTruth())
-    campaign = tank.campaign(case["truth"], case["instrument"], seed=seed)
-    return campaign.write(directory, with_truth=with_truth)

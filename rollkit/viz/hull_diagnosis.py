@@ -64,12 +64,18 @@ def fig_evidence(result: "HullDiagnosis", *, title: str = "") -> "Figure":
 
 
 def fig_confusion(summary: dict, *, title: str = "") -> "Figure":
-    """Truth effect (rows) × answer (columns), counts in the cells."""
+    """Truth effect (rows) × answer (columns), counts in the cells (pairs of causes in one column)."""
     from rollkit.analysis.hull_diagnosis import ANSWERS_EXTRA, CANDIDATES
 
-    matrix = summary["matrix"]
+    pair = "a pair of causes"
+    matrix = {t: {} for t in summary["matrix"]}
+    for t, answers in summary["matrix"].items():
+        for a, k in answers.items():
+            key = pair if "+" in a else a
+            matrix[t][key] = matrix[t].get(key, 0) + k
     truths = sorted(matrix, key=lambda k: (k == "none", k == "two effects", k))
-    answers = [c for c in CANDIDATES if any(c in matrix[t] for t in truths)] + list(ANSWERS_EXTRA)
+    answers = ([c for c in CANDIDATES if any(c in matrix[t] for t in truths)]
+               + ([pair] if any(pair in matrix[t] for t in truths) else []) + list(ANSWERS_EXTRA))
     counts = np.array([[matrix[t].get(a, 0) for a in answers] for t in truths], float)
     plt = _pyplot()
     with house_style():
