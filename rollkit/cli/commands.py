@@ -786,7 +786,8 @@ def _diagnose_hull(args: argparse.Namespace) -> int:
             b_on = "none" if r.get("baseline_onset_s") is None else f"{r['baseline_onset_s']:.0f} s"
             more += f"; onset {r['measured_onset_s']:.0f} s vs {b_on}"
         if r.get("measured_phase_deg") is not None and r.get("baseline_phase_deg") is not None:
-            more += f"; phase {r['measured_phase_deg']:.0f} vs {r['baseline_phase_deg']:.0f} deg"
+            off = (r["baseline_phase_deg"] - r["measured_phase_deg"] + 90.0) % 180.0 - 90.0   # psi is mod 180 deg
+            more += f"; phase off by {off:+.0f} deg"
         print(f"  {r['file']}: measured {r['measured_deg']:.1f} deg, baseline {r['baseline_deg']:.1f} deg{cap}{ext}{more}")
     params = ", ".join(f"{k} = {v:.4g}" for k, v in out["parameters"].items())
     print(f"cause: {out['cause']}" + (f" ({params})" if params else "")
