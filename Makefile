@@ -14,7 +14,7 @@ $(STAMP): pyproject.toml
 	touch $@
 
 reports: $(STAMP)
-	$(VENV)/bin/python scripts/build_reports.py
+	$(VENV)/bin/python scripts/build_reports.py --jobs 2
 
 test: $(STAMP) browser
 	# two workers on two cores: one BLAS thread each (more threads only oversubscribe the cores)

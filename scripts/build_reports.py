@@ -421,6 +421,7 @@ def build_reports(
     parameters: Mapping[str, object] | None = None,
     reports_dir: Path = REPORTS_DIR,
     timeout: int = 1200,
+    jobs: int = 1,
 ) -> list[Path]:
     """Execute notebooks with papermill and publish HTML reports with an index.
 
@@ -436,6 +437,9 @@ def build_reports(
         The index also lists reports already there from earlier runs.
     timeout
         Execution timeout per cell [s].
+    jobs
+        Notebooks run at once (each in its own process and kernel); with more than one the
+        longest of the last run (``reports_dir``'s executed notebooks) start first.
 
     Returns
     -------
@@ -460,11 +464,14 @@ def build_reports(
 
     produced: list[Path] = []
     with kernel_environment():
-        for i, notebook in enumerate(paths, 1):
-            print(f"[{i}/{len(paths)}] {notebook.name} ...", flush=True)
-            start = time.perf_counter()
-            produced += _run_notebook(notebook, tmp, parameters or {}, timeout)
-            print(f"      done in {time.perf_counter() - start:.1f} s", flush=True)
+        if jobs <= 1:
+            for i, notebook in enumerate(paths, 1):
+                print(f"[{i}/{len(paths)}] {notebook.name} ...", flush=True)
+                start = time.perf_counter()
+                produced += _run_notebook(notebook, tmp, parameters or {}, timeout)
+                print(f"      done in {time.perf_counter() - start:.1f} s", flush=True)
+        else:
+            produced = _run_parallel(paths, tmp, parameters or {}, timeout, jobs, reports_dir)
 
     executed = [p for p in produced if p.suffix == ".ipynb"]
     names = {p.name for p in executed}
@@ -481,6 +488,37 @@ def build_reports(
         written.append(reports_dir / path.name)
     shutil.rmtree(tmp)
     return written
+
+
+def _last_duration(path: Path) -> float:
+    """Papermill's duration of an earlier executed notebook [s] (0 when there is none)."""
+    try:
+        return float(json.loads(path.read_text(encoding="utf-8"))["metadata"]["papermill"]["duration"] or 0.0)
+    except (OSError, ValueError, KeyError, TypeError):
+        return 0.0
+
+
+def _timed_run(notebook: Path, out_dir: Path, parameters: Mapping[str, object], timeout: int):
+    start = time.perf_counter()
+    return _run_notebook(notebook, out_dir, parameters, timeout), time.perf_counter() - start
+
+
+def _run_parallel(paths: Sequence[Path], out_dir: Path, parameters: Mapping[str, object], timeout: int, jobs: int,
+                  reports_dir: Path) -> list[Path]:
+    """Run notebooks ``jobs`` at a time in worker processes, the longest of the last run first."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    order = sorted(paths, key=lambda p: -_last_duration(reports_dir / p.name))
+    produced: dict[Path, list[Path]] = {}
+    with ProcessPoolExecutor(max_workers=jobs) as pool:
+        futures = {pool.submit(_timed_run, nb, out_dir, dict(parameters), timeout): nb for nb in order}
+        print(f"{len(order)} notebooks, {jobs} at a time: {', '.join(p.name for p in order)}", flush=True)
+        for future in futures:
+            nb = futures[future]
+            files, wall = future.result()   # a failure raises ReportBuildError here
+            produced[nb] = files
+            print(f"      {nb.name} done in {wall:.1f} s", flush=True)
+    return [f for nb in paths for f in produced[nb]]
 
 
 def _literal(text: str) -> object:
@@ -513,6 +551,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--timeout", type=int, default=1200, help="timeout per cell [s]")
     parser.add_argument("--reports-dir", type=Path, default=REPORTS_DIR,
                         help=f"destination folder (default: {REPORTS_DIR})")
+    parser.add_argument("--jobs", type=int, default=1, help="notebooks run at once (default 1)")
     args = parser.parse_args(argv)
     try:
         written = build_reports(
@@ -520,6 +559,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             {key: _literal(value) for key, value in args.parameter},
             reports_dir=args.reports_dir,
             timeout=args.timeout,
+            jobs=args.jobs,
         )
     except BuildInputError as error:
         print(f"error: {error}", file=sys.stderr)

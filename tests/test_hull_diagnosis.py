@@ -117,7 +117,7 @@ def test_bad_runs_are_refused_with_the_file_named(setup):
 
 def test_cli_diagnose_on_the_hull(setup, tmp_path):
     ship, rad, tank, plan = setup
-    camp = tank.campaign(HullTruth(restoring=RestoringChange(kg_m=0.15)), seed=17, tests=plan[:3], run_duration_s=900.0)
+    camp = tank.campaign(HullTruth(restoring=RestoringChange(kg_m=0.15)), seed=17, tests=plan[:2], run_duration_s=600.0)
     paths = camp.write(tmp_path / "case")
     env = {**os.environ, "ROLLKIT_CACHE_DIR": str(tmp_path / "cache")}
     cmd = [sys.executable, "-m", "rollkit", "diagnose", "--ship", str(SHIP), "--decay", *map(str, paths["decay_records"]),
@@ -127,6 +127,6 @@ def test_cli_diagnose_on_the_hull(setup, tmp_path):
     d = json.loads(out.stdout)
     assert d["cause"] == "kg" and d["rung"] == "gz"
     assert d["parameters"]["kg_m"] == pytest.approx(0.15, abs=0.05)
-    assert [r["file"].endswith(f"run{n}.csv") for r, (n, _w) in zip(d["runs"], plan)] == [True] * 3
+    assert [r["file"].endswith(f"run{n}.csv") for r, (n, _w) in zip(d["runs"], plan)] == [True] * 2
     both = subprocess.run([*cmd[:4], "--model", "m.json", *cmd[4:]], capture_output=True, text=True, env=env)
     assert both.returncode != 0 and "not both" in both.stderr

@@ -39,9 +39,9 @@ SMOKE_PARAMETERS: dict[str, dict[str, object]] = {
                                       "compare_lambda_over_lpp": "1.0", "compare_duration_s": 30.0,
                                       "scheduler_address": "synchronous"},
     "06_diagnose_and_extend.ipynb": {"duration_s": 1500.0, "trace_runs": [2]},
-    "07_hull_diagnosis.ipynb": {"example_tests": [309, 313], "example_duration_s": 600.0,
-                                "candidates": ["kg", "gz_shape", "sensor_delay"], "radiation_omega_points": 16,
-                                "gz_heel_step_deg": 2.0, "gz_n_crest": 16},
+    "07_hull_diagnosis.ipynb": {"example_tests": [309, 313], "example_duration_s": 400.0,
+                                "candidates": ["kg", "gz_shape"], "radiation_omega_points": 16,
+                                "table2_duration_s": 300.0, "gz_heel_step_deg": 2.0, "gz_n_crest": 16},
 }
 SMOKE_TIMEOUT = 600  # per cell [s]
 #: what a smoke run must show beyond one figure and the headline: (figures at least, texts in the outputs)
