@@ -23,13 +23,11 @@ ROOT = Path(__file__).resolve().parents[1]
 def run() -> dict:
     """Time the command; ``value`` is the wall time [s]."""
     from rollkit.dynamics.restoring import RestoringChange
-    from rollkit.hydrodynamics.cache import cached_radiation_model
-    from rollkit.lab.hull_tank import HullTank, HullTruth
-    from rollkit.ship import load_ship
+    from rollkit.lab.hull_cases import c11_hull_tank
+    from rollkit.lab.hull_tank import HullTruth
 
     ship_path = ROOT / "data" / "c11" / "ship.json"
-    ship = load_ship(ship_path)
-    tank = HullTank(ship, cached_radiation_model(ship, ship_path, 0.0))
+    tank = c11_hull_tank(ship_path)
     truth = HullTruth(restoring=RestoringChange(kg_m=0.12))
     with tempfile.TemporaryDirectory() as tmp:
         paths = tank.campaign(truth, seed=31).write(tmp)

@@ -29,20 +29,12 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-_STATE: dict = {}
+def _setup() -> dict:
+    """The C11 tank of this process (built once): ship, tank, radiation."""
+    from rollkit.lab.hull_cases import c11_hull_tank
 
-
-def _setup():
-    if not _STATE:
-        from rollkit.hydrodynamics.cache import cached_radiation_model
-        from rollkit.lab.hull_tank import HullTank
-        from rollkit.ship import load_ship
-
-        path = ROOT / "data" / "c11" / "ship.json"
-        ship = load_ship(path)
-        rad = cached_radiation_model(ship, path, 0.0)
-        _STATE.update(ship=ship, tank=HullTank(ship, rad), rad=rad)
-    return _STATE
+    tank = c11_hull_tank(ROOT / "data" / "c11" / "ship.json")
+    return {"ship": tank.ship, "tank": tank, "rad": tank.rad}
 
 
 def run_case(job: tuple[int, str, bool]) -> dict:

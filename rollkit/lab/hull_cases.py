@@ -24,7 +24,8 @@ import numpy as np
 from rollkit.dynamics.restoring import RestoringChange
 from rollkit.lab.hull_tank import HullInstrument, HullTank, HullTruth
 
-__all__ = ["IN_MENU", "OUT_OF_MENU", "MAGNITUDES", "HULL_CASE_DIR", "draw_hull_case", "write_c11_hull_case"]
+__all__ = ["IN_MENU", "OUT_OF_MENU", "MAGNITUDES", "HULL_CASE_DIR", "c11_hull_tank", "draw_hull_case",
+           "write_c11_hull_case"]
 
 #: Effects with a candidate of the same name in :data:`rollkit.analysis.hull_diagnosis.CANDIDATES`.
 IN_MENU = ("damping_large_amplitude", "bilge_keel", "kg", "static_heel", "gm_modulation", "mean_gm_shift",
@@ -112,6 +113,21 @@ def draw_hull_case(seed: int, effect: str | None = None, base: HullTruth | None 
 HULL_CASE_DIR = "work/c11_hull_case"
 
 
+_TANKS: dict[str, HullTank] = {}
+
+
+def c11_hull_tank(ship_path: str | os.PathLike = "data/c11/ship.json") -> HullTank:
+    """The C11's hull tank (radiation from the strip cache), built once per process and ship file."""
+    from rollkit.hydrodynamics.cache import cached_radiation_model
+    from rollkit.ship import load_ship
+
+    key = os.path.abspath(os.fspath(ship_path))
+    if key not in _TANKS:
+        ship = load_ship(ship_path)
+        _TANKS[key] = HullTank(ship, cached_radiation_model(ship, ship_path, 0.0))
+    return _TANKS[key]
+
+
 def write_c11_hull_case(directory: str | os.PathLike = HULL_CASE_DIR, *, effect: str = "kg", seed: int = 7,
                         with_truth: bool = False, ship_path: str | os.PathLike = "data/c11/ship.json") -> dict:
     """Write a C11 hull case for ``rollkit diagnose --ship``: 3 decays and the 8 Table 2 runs, one hidden effect.
@@ -120,11 +136,7 @@ def write_c11_hull_case(directory: str | os.PathLike = HULL_CASE_DIR, *, effect:
     line's baseline is the right starting model) with the effect and nuisances of
     :func:`draw_hull_case`. ``truth.json`` only with ``with_truth``.
     """
-    from rollkit.hydrodynamics.cache import cached_radiation_model
-    from rollkit.ship import load_ship
-
-    ship = load_ship(ship_path)
-    tank = HullTank(ship, cached_radiation_model(ship, ship_path, 0.0))
+    tank = c11_hull_tank(ship_path)
     case = draw_hull_case(seed, effect, base=HullTruth())
     campaign = tank.campaign(case["truth"], case["instrument"], seed=seed)
     return campaign.write(directory, with_truth=with_truth)
