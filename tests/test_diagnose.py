@@ -32,6 +32,9 @@ from rollkit.core import io
 TOLERANCE = {"gm_modulation": 0.05, "restoring_nonlinearity": 0.1, "sensor_delay": 0.3,
              "static_offset": math.radians(0.15), "damping_large_amplitude": 0.12, "damping_structure": 0.03}
 
+#: Run length of the hidden-effect cases [s] (the lab's default is 3000 s; half of it keeps every
+#: case settled and the suite's time down).
+CASE_DURATION_S = 1500.0
 #: (seed, effect): seeds outside the study's 0..99, effects forced (the draw is the same otherwise)
 CASES = [(501, "none"), (502, "none"), (503, "damping_large_amplitude"), (504, "restoring_nonlinearity"),
          (505, "gm_modulation"), (506, "damping_structure"), (507, "static_offset"), (508, "sensor_delay")]
@@ -41,7 +44,7 @@ CASES = [(501, "none"), (502, "none"), (503, "damping_large_amplitude"), (504, "
 def results():
     out = {}
     for seed, effect in CASES:
-        case = lab.draw_wave_case(seed, effect=effect)
+        case = lab.draw_wave_case(seed, effect=effect, duration_s=CASE_DURATION_S)
         d = diagnose.diagnose(diagnose.ModelSpec.from_dict(case.model), case.decay_records(), case.runs())
         out[(seed, effect)] = (case, d, d.to_dict())
     return out

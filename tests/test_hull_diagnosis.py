@@ -115,11 +115,11 @@ def test_bad_runs_are_refused_with_the_file_named(setup):
                                                                                 gz=tank.base_simulator), candidates=["gremlins"])
 
 
-def test_cli_diagnose_on_the_hull(setup, tmp_path):
+def test_cli_diagnose_on_the_hull(setup, tmp_path, shared_cache_dir):
     ship, rad, tank, plan = setup
     camp = tank.campaign(HullTruth(restoring=RestoringChange(kg_m=0.15)), seed=17, tests=plan[:2], run_duration_s=600.0)
     paths = camp.write(tmp_path / "case")
-    env = {**os.environ, "ROLLKIT_CACHE_DIR": str(tmp_path / "cache")}
+    env = {**os.environ, "ROLLKIT_CACHE_DIR": str(shared_cache_dir)}
     cmd = [sys.executable, "-m", "rollkit", "diagnose", "--ship", str(SHIP), "--decay", *map(str, paths["decay_records"]),
            "--runs", *map(str, paths["runs"]), "--candidates", "kg,sensor_delay", "--json"]
     out = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=900)

@@ -57,9 +57,10 @@ def _shell(command: str) -> str:
 
 
 @pytest.fixture(scope="module")
-def workdir(tmp_path_factory) -> Path:
+def workdir(tmp_path_factory, shared_cache_dir) -> Path:
     d = tmp_path_factory.mktemp("readme")
     (d / "data").symlink_to(REPO / "data", target_is_directory=True)
+    (d / ".cache").symlink_to(shared_cache_dir, target_is_directory=True)   # the run's shared strip cache
     return d
 
 
