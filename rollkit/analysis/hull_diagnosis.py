@@ -103,7 +103,6 @@ class RunData:
     roll0: float
     time: np.ndarray | None = None
     roll: np.ndarray | None = None
-    wave_elevation: np.ndarray | None = None
     amplitude_only: float | None = None
     amplitude_sigma: float | None = None
     wave_phase: float = 0.0
@@ -221,7 +220,7 @@ def read_run(ds: xr.Dataset, x_g_m: float) -> RunData:
         omega_e = math.sqrt(g * k)
     eps = (phase - k * x_g_m * math.cos(heading)) % (2 * math.pi)
     return RunData(src, RegularWave(height, length, heading_rad=heading, phase_rad=eps), r0,
-                   t, roll, ds["wave"].values, wave_phase=float(phase))
+                   t, roll, wave_phase=float(phase))
 
 
 def amplitude_runs(amplitudes_rad: Sequence[float], waves: Sequence[RegularWave], *, sigma_rad: float,
@@ -428,11 +427,10 @@ class HullModel:
 @dataclass
 class Prediction:
     obs: Observations
-    traces: list[tuple[np.ndarray, np.ndarray]] | None = None
 
 
 def _simulate(model: HullModel, variants: Sequence[Variant], runs: Sequence[RunData], decays: Sequence[DecayData],
-              a_ref: float, measured: Observations | None, *, duration: float, keep_traces: bool = False,
+              a_ref: float, measured: Observations | None, *, duration: float,
               run_subset: Sequence[int] | None = None) -> list[Prediction]:
     """Observables of a batch of variants (same rung) for all runs and decays.
 
@@ -446,7 +444,6 @@ def _simulate(model: HullModel, variants: Sequence[Variant], runs: Sequence[RunD
         keys.setdefault(dataclasses.replace(v, delay_s=0.0), None)
     uniq = list(keys)
     run_obs = {u: [None] * len(runs) for u in uniq}
-    traces = {u: [None] * len(runs) for u in uniq}
     dec_ext = {u: [None] * len(decays) for u in uniq}
     sim0 = model.simulator(rung)
     groups: dict[RestoringChange, list[Variant]] = {}
@@ -473,7 +470,6 @@ def _simulate(model: HullModel, variants: Sequence[Variant], runs: Sequence[RunD
                     roll = rolls[b]
                     run_obs[u][j] = _run_observation(t, roll, r.wave_phase, r.wave.encounter_frequency(0.0),
                                                      model.capsize)
-                    traces[u][j] = (t, roll)
         else:   # one batch: every (variant, run)
             pairs = [(u, j) for u in members for j in idx]
             dur = max(duration if runs[j].time is None else float(runs[j].time[-1] - runs[j].time[0]) for j in idx)
@@ -486,7 +482,6 @@ def _simulate(model: HullModel, variants: Sequence[Variant], runs: Sequence[RunD
                 roll = ds["roll"].values[b]
                 run_obs[u][j] = _run_observation(t, roll, runs[j].wave_phase, runs[j].wave.encounter_frequency(0.0),
                                                  model.capsize)
-                traces[u][j] = (t, roll)
         # decays: calm water, released at rest at the first measured extremum
         pairs = [(u, di) for u in members for di in range(len(decays))]
         kw = dict(duration_s=max(d.duration for d in decays), roll0_rad=np.array([decays[di].x0 for _u, di in pairs]),
@@ -510,8 +505,7 @@ def _simulate(model: HullModel, variants: Sequence[Variant], runs: Sequence[RunD
         shift = np.array([0.5 * r.wave.encounter_frequency(0.0) * v.delay_s for r in runs])
         ro = [run_obs[u][j] if j in idx else None for j in range(len(runs))]
         obs = observe(runs, ro, decays, dec_ext[u], measured, phase_shift=shift, onset_shift=v.delay_s)
-        tr = [None if x is None else (x[0] + v.delay_s, x[1]) for x in traces[u]] if keep_traces else None
-        out.append(Prediction(obs, tr))
+        out.append(Prediction(obs))
     return out
 
 

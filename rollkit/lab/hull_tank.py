@@ -305,35 +305,27 @@ class HullCampaign:
         tank, truth = self.tank, self.truth
         waves = self._waves()
         if truth.rung == "gz":
-            sim = tank.gz_simulator(truth)
+            sim = gz = tank.gz_simulator(truth)
             runs = []
             for w, r0 in zip(waves, self.roll0_rad):
-                omega = sim.roll_frequency(w)
                 ds = sim.simulate(w, duration_s=self.run_duration_s, roll0_rad=float(r0), analyse=False,
-                                  roll_damping=[tank.truth_damping(truth, omega, in_waves=True)])
+                                  roll_damping=[tank.truth_damping(truth, sim.roll_frequency(w), in_waves=True)])
                 runs.append((ds["time"].values, ds["roll"].values[0]))
-            omega0 = sim.roll_frequency(None)
-            dec = sim.simulate(None, duration_s=self.decay_cycles * 2 * math.pi / omega0, analyse=False,
-                               roll0_rad=np.radians(self.decay_heels_deg) + self._static_heel(sim),
-                               roll_damping=[tank.truth_damping(truth, omega0, in_waves=False)]
-                               * len(self.decay_heels_deg))
-            decays = [(dec["time"].values, dec["roll"].values[i]) for i in range(len(self.decay_heels_deg))]
-        else:
-            sim = tank.hull_simulator(truth.rung)
-            gz = tank.gz_simulator(HullTruth())
+        else:   # the hull rung runs the batch; the gz rung gives the roll frequencies of the damping
+            sim, gz = tank.hull_simulator(truth.rung), tank.gz_simulator(HullTruth())
             dampers = [tank.truth_damping(truth, gz.roll_frequency(w), in_waves=True) for w in waves]
             ds = sim.simulate(waves=waves, duration_s=self.run_duration_s, roll0_rad=self.roll0_rad,
                               roll_damping=dampers, analyse=False)
             runs = [(ds["time"].values, ds["roll"].values[i]) for i in range(len(waves))]
-            omega0 = gz.roll_frequency(None)
-            dec = sim.simulate(None, duration_s=self.decay_cycles * 2 * math.pi / omega0, analyse=False,
-                               roll0_rad=np.radians(self.decay_heels_deg),
-                               roll_damping=[tank.truth_damping(truth, omega0, in_waves=False)]
-                               * len(self.decay_heels_deg))
-            decays = [(dec["time"].values, dec["roll"].values[i]) for i in range(len(self.decay_heels_deg))]
+        omega0 = gz.roll_frequency(None)
+        dec = sim.simulate(None, duration_s=self.decay_cycles * 2 * math.pi / omega0, analyse=False,
+                           roll0_rad=np.radians(self.decay_heels_deg) + self._static_heel(),
+                           roll_damping=[tank.truth_damping(truth, omega0, in_waves=False)] * len(self.decay_heels_deg))
+        decays = [(dec["time"].values, dec["roll"].values[i]) for i in range(len(self.decay_heels_deg))]
         self._motions = {"runs": runs, "decays": decays}
 
-    def _static_heel(self, sim: GZSimulator) -> float:
+    def _static_heel(self) -> float:
+        """The truth's static heel from its heeling arm [rad] (zero on the hull rungs: no restoring change)."""
         arm = self.truth.restoring.heel_arm_m
         if not arm:
             return 0.0
