@@ -167,11 +167,13 @@ def test_cli_names_kxx_from_amplitudes_and_the_written_ship_reproduces_the_truth
     assert d["write_ship"]["changes"][0]["field"] == "kxx_m"
     # rollkit simulate --ship OUT.json --rung gz reproduces the truth and the diagnosis's fitted runs
     fitted = {r["file"].split(":")[1]: r["fitted_deg"] for r in d["runs"]}
+    branch = {r["file"].split(":")[1]: r["extended_branch"] for r in d["runs"]}
     for test in ("309", "311", "314"):
         row = next(r for r in TABLE2_ROWS if str(r[0]) == test)
+        start = "25" if branch[test] == "large" else "2"   # the branch the diagnosis compared
         sim = _cli(shared_cache_dir, "simulate", "--ship", str(out_ship), "--rung", "gz", "--roll-damping", "ikeda",
                    "--wave-height-m", str(row[2]), "--wave-length-m", str(row[1] * 262.0), "--duration-s", "1200",
-                   "--roll0-deg", "2", "--json")
+                   "--roll0-deg", start, "--json")
         assert sim.returncode == 0, sim.stderr
         a = json.loads(sim.stdout)["steady_amplitude_deg"]
         assert a == pytest.approx(truth[test], abs=1.0), (test, a, truth[test])
@@ -188,3 +190,91 @@ def test_cli_write_ship_is_refused_when_nothing_is_named(kxx_truth, shared_cache
     lines = res.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("rollkit: error: --write-ship: the diagnosis answers"), res.stderr
     assert "cause:" in res.stdout and not out_ship.exists()
+
+
+# -- a physical cause of the hull's form: the flare above the waterline halved ---------------------
+
+#: the analyst's ship: the committed C11 with the roll radius of 11.43 m (its calm period 26.9 s,
+#: the IS Code's estimate), where every Table 2 wave excites parametric roll on the gz rung
+KXX_ROLLING_M = 11.43
+
+
+@pytest.fixture(scope="module")
+def flare_truth(tmp_path_factory, shared_cache_dir):
+    """Truth: the reconstruction *rebuilt* with the flare angles' tangents halved (rollkit.geometry.c11,
+    not the diagnosis's offsets transform), same k_xx and GM; the analyst has the full-flare hull."""
+    import dataclasses
+
+    from rollkit.datasets.c11 import c11_variant
+    from rollkit.geometry.c11 import BOW_FLARE_DEG, STERN_FLARE_DEG, C11Form
+    from rollkit.hydrodynamics.cache import cached_radiation_model
+    from rollkit.lab.hull_tank import HullTank, HullTruth, table2_waves
+    from rollkit.ship import load_ship
+
+    d = tmp_path_factory.mktemp("flare")
+    base = json.loads(SHIP.read_text())
+    base.update(kxx_m=KXX_ROLLING_M, hull=str((SHIP.parent / base["hull"]).resolve()))
+    analyst = d / "c11_kxx.json"
+    analyst.write_text(json.dumps(base))
+    ship = load_ship(analyst)
+    half = lambda deg: math.degrees(math.atan(0.5 * math.tan(math.radians(deg))))  # noqa: E731
+    truth_ship = c11_variant(C11Form(bow_flare_deg=half(BOW_FLARE_DEG), stern_flare_deg=half(STERN_FLARE_DEG)),
+                             kxx_m=KXX_ROLLING_M)
+    # the same ship below the waterline: same displacement and GM as the analyst's (within the file's rounding)
+    assert truth_ship.volume_m3 == pytest.approx(ship.volume_m3, rel=2e-3)
+    assert truth_ship.gm_m == pytest.approx(ship.gm_m, abs=0.01)
+    truth_ship = dataclasses.replace(truth_ship, kg_m=truth_ship.kg_m + truth_ship.gm_m - ship.gm_m)
+    before = os.environ.get("ROLLKIT_CACHE_DIR")
+    os.environ["ROLLKIT_CACHE_DIR"] = str(shared_cache_dir)
+    try:
+        rad = cached_radiation_model(ship, analyst, 0.0)   # below the waterline both hulls are the same
+    finally:
+        if before is None:
+            del os.environ["ROLLKIT_CACHE_DIR"]
+        else:
+            os.environ["ROLLKIT_CACHE_DIR"] = before
+    # every test where the truth rolls (at 309, λ/Lpp 0.8 and H 6 m, it sits on the stability
+    # boundary: from 2° it decays, while the transform's f = 0.5 — GZ within 0.01 m of the truth's —
+    # already rolls there at 18°; a boundary test pulls any fit, so it is left out here)
+    tests = ("310", "311", "312", "313", "314", "315", "316")
+    plan = [(n, w) for n, w in table2_waves(ship) if n in tests]
+    camp = HullTank(truth_ship, rad).campaign(HullTruth(), seed=4, tests=plan, run_duration_s=1200.0,
+                                              decay_heels_deg=(10.0,))
+    amps = np.degrees(camp.true_amplitudes())
+    assert np.all(np.isfinite(amps)), amps
+    rows = {str(r[0]): r for r in TABLE2_ROWS}
+    lines = [f"{n},{rows[n][1]},{w.height_m},{w.length_m},{rows[n][3]},0,0,{a:.4f}" for (n, w), a in zip(plan, amps)]
+    return _table(d / "amplitudes.csv", lines), analyst, dict(zip(tests, amps)), d
+
+
+def test_cli_names_a_halved_flare_as_flare_not_kg(flare_truth, shared_cache_dir):
+    table, analyst, truth, folder = flare_truth
+    out_ship = folder / "c11_flare.json"
+    res = _cli(shared_cache_dir, "diagnose", "--ship", str(analyst), "--amplitudes", str(table), "--candidates",
+               "flare,kg,kxx", "--write-ship", str(out_ship), "--json", timeout=1200)
+    assert res.returncode == 0, res.stderr
+    d = json.loads(res.stdout)
+    assert d["cause"] == "flare", d["evidence"]
+    scores = {e["cause"]: e["score"] for e in d["evidence"]}
+    # flare explains best; amplitudes alone separate it from KG and k_xx only weakly (scores within
+    # a few points: the JSON's not_pinned_down says so), so the test asks for the order, not a margin
+    assert scores["flare"] > max(scores["kg"], scores["kxx"]), scores
+    assert any("do not tell flare" in line for line in d["not_pinned_down"]) == (
+        scores["flare"] - max(scores["kg"], scores["kxx"]) <= d["chi2"]["threshold"])
+    # tan(theta) halved where the side is a straight flare: the offsets' flare halved, within the
+    # differences of the rebuilt hull (the raked bow, the deck cap)
+    assert d["parameters"]["flare_factor"] == pytest.approx(0.5, abs=0.15)
+    # the written ship carries the new offsets beside it and reproduces the truth's amplitudes
+    written = json.loads(out_ship.read_text())
+    assert written["hull"] == "c11_flare_offsets.csv" and (folder / written["hull"]).exists()
+    assert written["kg_m"] == pytest.approx(json.loads(analyst.read_text())["kg_m"], abs=1e-9)
+    branch = {r["file"].split(":")[1]: r["extended_branch"] for r in d["runs"]}
+    for test in ("310", "313"):
+        row = next(r for r in TABLE2_ROWS if str(r[0]) == test)
+        start = "25" if branch[test] == "large" else "2"
+        sim = _cli(shared_cache_dir, "simulate", "--ship", str(out_ship), "--rung", "gz", "--roll-damping", "ikeda",
+                   "--wave-height-m", str(row[2]), "--wave-length-m", str(row[1] * 262.0), "--duration-s", "1200",
+                   "--roll0-deg", start, "--json")
+        assert sim.returncode == 0, sim.stderr
+        a = json.loads(sim.stdout)["steady_amplitude_deg"]
+        assert a == pytest.approx(truth[test], abs=1.5), (test, a, truth[test])

@@ -7,6 +7,10 @@ analyst's ship file; this module writes the extended model as a new ship file th
 - **ship properties** go into the ship's own fields: ``kg`` (ΔKG) into ``kg_m`` (and the stated
   ``gm_m`` check moves by −ΔKG), ``kxx`` (``kxx_rel``: ``k_xx × (1 + kxx_rel)``) into ``kxx_m``,
   ``static_heel`` (the heeling arm ``y_G``) into ``tcg_m`` (:mod:`rollkit.ship`);
+- **the hull's form** — ``flare`` (``flare_factor``) and ``bilge`` (``bilge_fullness``),
+  :func:`rollkit.geometry.transforms.ship_with_form` — into a new offsets file written beside
+  the new ship file (``<name>_offsets.csv``), which its ``hull`` field names; a bilge change also
+  moves ``draft_m`` (the same displacement) and ``kg_m`` (the same upright GM);
 - **changes of the restoring in waves without a ship meaning** — ``gz_shape`` (``hardening``),
   ``mean_gm_shift`` (``mean_shift``), ``gm_modulation`` (``modulation``) — go into the optional
   ``"model_changes"`` block, which only the ``gz`` rung honours (the hull rungs refuse it);
@@ -19,9 +23,9 @@ write: the ship file already is the model), ``unexplained`` (no extension the ev
 and a cause of which no part has a ship-file meaning (the written file would be the unchanged
 ship, which is not the extended model).
 
-The offsets CSV is referenced relative to the new file's folder (the same offsets: no cause
-changes the hull's shape). The file is written atomically (a temporary file beside it, checked by
-:func:`rollkit.ship.load_ship`, then renamed).
+Without a form change the offsets CSV is the ship file's, referenced relative to the new file's
+folder. Files are written atomically (a temporary file beside each; the ship file is checked by
+:func:`rollkit.ship.load_ship` before it is renamed, after its offsets file).
 """
 
 from __future__ import annotations
@@ -37,7 +41,8 @@ from rollkit.ship import MODEL_CHANGE_KEYS, load_ship
 __all__ = ["SHIP_FIELDS", "MODEL_CHANGES", "NOT_WRITTEN", "WrittenShip", "write_extended_ship"]
 
 #: Diagnosis parameters that are ship properties: parameter -> ship-file field.
-SHIP_FIELDS = {"kg_m": "kg_m", "kxx_rel": "kxx_m", "heel_arm_m": "tcg_m"}
+SHIP_FIELDS = {"kg_m": "kg_m", "kxx_rel": "kxx_m", "heel_arm_m": "tcg_m", "flare_factor": "hull",
+               "bilge_fullness": "hull"}
 #: Diagnosis parameters that are changes of the gz rung's restoring in waves: parameter -> model_changes key.
 MODEL_CHANGES = {k: k for k in MODEL_CHANGE_KEYS}
 #: Diagnosis parameters with no ship-file meaning, and why.
@@ -121,13 +126,32 @@ def write_extended_ship(ship_path: str | os.PathLike, cause: str, parameters: di
     ship = load_ship(src)
     changes, left_out = [], []
     mc = {k: float(v) for k, v in (data.get("model_changes") or {}).items()}
+    flare = float(parameters.get("flare_factor", 1.0))
+    bilge = float(parameters.get("bilge_fullness", 0.0))
+    offsets_out = None
+    if flare != 1.0 or bilge != 0.0:
+        from rollkit.geometry.transforms import ship_with_form
+
+        formed = ship_with_form(ship, flare=flare, bilge=bilge)
+        offsets_out = out.with_name(out.stem + "_offsets.csv")
+        for name, old, new in (("draft_m", float(data["draft_m"]), formed.draft_m),
+                               ("kg_m", float(data["kg_m"]), formed.kg_m)):
+            if abs(new - old) > 1e-9:
+                data[name] = round(float(new), 6)
+                changes.append({"parameter": "bilge_fullness", "field": name, "from": old, "to": data[name],
+                                "value": bilge})
+        for name, value, old in (("flare_factor", flare, 1.0), ("bilge_fullness", bilge, 0.0)):
+            if value != old:
+                changes.append({"parameter": name, "field": "hull", "from": old, "to": value, "value": value})
     for name, value in parameters.items():
         value = float(value)
+        if name in ("flare_factor", "bilge_fullness"):
+            continue
         if name == "kg_m":
             old = float(data["kg_m"])
             data["kg_m"] = round(old + value, 6)
             if "gm_m" in data and data["gm_m"] is not None:   # the stated GM check follows KG
-                data["gm_m"] = round(float(ship.gm_m) - value, 6)
+                data["gm_m"] = round(float(ship.gm_m) - value, 6)   # (a form change keeps GM)
             changes.append({"parameter": name, "field": "kg_m", "from": old, "to": data["kg_m"], "value": value})
         elif name == "kxx_rel":
             old = float(data["kxx_m"])
@@ -153,15 +177,20 @@ def write_extended_ship(ship_path: str | os.PathLike, cause: str, parameters: di
                          + "; ".join(f"{d['parameter']}: {d['why']}" for d in left_out) + "): nothing written")
     if mc:
         data["model_changes"] = {k: v for k, v in mc.items() if v != 0.0}
-    hull = _hull_reference(src, data["hull"], out)
+    hull = offsets_out.name if offsets_out is not None else _hull_reference(src, data["hull"], out)
     data["hull"] = hull
-    what = ", ".join(f"{c['field']} {c['from']:g} -> {c['to']:g}" for c in changes)
+    what = ", ".join(f"{c['field']} {c['from']:g} -> {c['to']:g}" if c["field"] != "hull"
+                     else f"hull {c['parameter']} {c['to']:g} ({offsets_out.name})" for c in changes)
     data["name"] = f"{data['name']}, extended ({cause})"
     note = (f"Extended model of {src.name} written by {source}: cause {cause}; {what}"
             + (f"; left out (no ship-file meaning): {', '.join(d['parameter'] for d in left_out)}" if left_out else "")
             + (". model_changes are honoured by the gz rung only." if data.get("model_changes") else "."))
     data["description"] = (str(data["description"]) + " | " if data.get("description") else "") + note
     out.parent.mkdir(parents=True, exist_ok=True)
+    if offsets_out is not None:
+        from rollkit.geometry.hull import write_offsets
+
+        write_offsets(formed.hull, offsets_out)
     fd, tmp = tempfile.mkstemp(dir=out.parent, prefix="." + out.stem + ".", suffix=".json")
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
@@ -170,8 +199,9 @@ def write_extended_ship(ship_path: str | os.PathLike, cause: str, parameters: di
         load_ship(tmp)   # it must load as written (hull reference, stated GM and displacement)
         os.replace(tmp, out)
     except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+        for leftover in (tmp, offsets_out):
+            if leftover is not None and os.path.exists(leftover):
+                os.unlink(leftover)
         raise
     return WrittenShip(out, hull, changes, dict(data.get("model_changes") or {}), left_out)
 

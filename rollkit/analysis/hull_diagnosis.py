@@ -58,6 +58,7 @@ import numpy as np
 import xarray as xr
 from scipy import stats
 
+from rollkit.analysis.branches import LARGE_ROLL0_RAD, SMALL_ROLL0_RAD, branches_differ
 from rollkit.core.signals import find_extrema, steady_state, wave_parameters
 from rollkit.damping.roll import ViscousRollDamping, ikeda_viscous_components, table_roll_damping
 from rollkit.dynamics.hull import GZSimulator, HullSimulator, RegularWave
@@ -74,18 +75,25 @@ CANDIDATES: dict[str, tuple[str | None, str, np.ndarray]] = {
     "bilge_keel": ("effectiveness", "1", np.array([0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 2.5, 3.0])),
     "kg": ("kg_m", "m", np.linspace(-0.4, 0.4, 17)),
     "static_heel": ("heel_arm_m", "m", np.linspace(-0.2, 0.2, 17)),
-    "gm_modulation": ("modulation", "1", np.array([-0.6, -0.4, -0.2, 0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.3])),
+    "gm_modulation": ("modulation", "1", np.array([-0.6, -0.4, -0.2, 0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.3, 1.6, 2.0])),
     "mean_gm_shift": ("mean_shift", "1", np.array([-4.0, -3.0, -2.5, -2.0, -1.5, -1.0, -0.5, 0.0, 0.5, 1.0, 2.0])),
     "gz_shape": ("hardening", "1", np.array([-1.2, -1.0, -0.8, -0.6, -0.4, -0.2, 0.0, 0.2, 0.4, 0.8])),
     # a roll sensor lags the motion (delay >= 0): a roll channel that leads the wave is not a
     # sensor delay (a probe ahead of G, a late wave channel: not on the menu)
     "sensor_delay": ("delay_s", "s", np.round(np.arange(0.0, 3.0001, 0.2), 3)),
-    "kxx": ("kxx_rel", "1", np.round(np.arange(-0.2, 0.3001, 0.025), 4)),
+    # k_xx from 0.8 to 1.8 times the ship file's (the C11's 9.10 m = 0.23 B to 16.4 m = 0.41 B):
+    # 2.5 % steps to +30 %, 5 % beyond
+    "kxx": ("kxx_rel", "1", np.round(np.r_[np.arange(-0.2, 0.3001, 0.025), np.arange(0.35, 0.8001, 0.05)], 4)),
+    # the hull's form (rollkit.geometry.transforms): the flare above the calm waterline scaled by
+    # f (1: the ship file's hull), the bilge fuller (s > 0) or slacker (s < 0) at the same
+    # displacement and upright GM
+    "flare": ("flare_factor", "1", np.array([0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5])),
+    "bilge": ("bilge_fullness", "1", np.array([-0.6, -0.4, -0.2, 0.0, 0.2, 0.4, 0.6])),
     "rung": (None, "", np.array([0.0])),
 }
-#: Candidates a 3dof/6dof rung can simulate itself (a ship file with that KG, k_xx or transverse G;
-#: a damping; a delay of the sensor). The others change the gz rung's GZ tables only.
-RUNG_HOOKS = ("damping_large_amplitude", "bilge_keel", "kg", "static_heel", "sensor_delay", "kxx")
+#: Candidates a 3dof/6dof rung can simulate itself (a ship file with that KG, k_xx, transverse G
+#: or hull form; a damping; a delay of the sensor). The others change the gz rung's GZ tables only.
+RUNG_HOOKS = ("damping_large_amplitude", "bilge_keel", "kg", "static_heel", "sensor_delay", "kxx", "flare", "bilge")
 #: Observables a roll-sensor zero offset moves (the nuisance offset is profiled over them).
 OFFSET_KINDS = ("mean", "decay_offset")
 #: Standard deviation of the prior on the roll-sensor zero offset [rad] (a few tenths of a degree:
@@ -145,6 +153,9 @@ class RunData:
     pitch: np.ndarray | None = None
     #: whether the heave and pitch amplitudes enter the likelihood (a 3dof/6dof baseline only)
     use_motion: bool = False
+    #: also simulate the run from this large initial roll [rad] and compare the measurement with
+    #: the branch it can be on (:func:`_pick_branch`); None: from ``roll0`` only
+    roll0_large: float | None = None
 
 
 @dataclass
@@ -276,11 +287,43 @@ def read_run(ds: xr.Dataset, x_g_m: float) -> RunData:
 
 
 def amplitude_runs(amplitudes_rad: Sequence[float], waves: Sequence[RegularWave], *, sigma_rad: float,
-                   names: Sequence[str] | None = None, roll0_rad: float = math.radians(2.0)) -> list[RunData]:
-    """Runs known only by their steady amplitude (e.g. Table 2's measured ones)."""
+                   names: Sequence[str] | None = None, roll0_rad: float = SMALL_ROLL0_RAD,
+                   roll0_large_rad: float | None = LARGE_ROLL0_RAD) -> list[RunData]:
+    """Runs known only by their steady amplitude (e.g. Table 2's measured ones).
+
+    How such a run was started is unknown, so every prediction of it is simulated from a small
+    (``roll0_rad``, 2°) and a large initial roll (``roll0_large_rad``, 25°; None: the small one
+    only) and compared with the branch the measurement can be on (:func:`_pick_branch`).
+    """
     names = list(names) if names is not None else [f"run{i + 1}" for i in range(len(waves))]
-    return [RunData(n, w, roll0_rad, amplitude_only=float(a), amplitude_sigma=float(sigma_rad))
+    return [RunData(n, w, roll0_rad, amplitude_only=float(a), amplitude_sigma=float(sigma_rad),
+                    roll0_large=None if roll0_large_rad is None else float(roll0_large_rad))
             for n, w, a in zip(names, waves, amplitudes_rad)]
+
+
+def _pick_branch(r: RunData, states: Sequence, capsize: float) -> tuple[object, str]:
+    """The steady state of the branch a run's measurement is compared with, and which (``small``/``large``/``both``).
+
+    :mod:`rollkit.analysis.branches`'s rule: branches that coincide
+    (:func:`rollkit.analysis.branches.branches_differ`) are ``both``; where they differ, a
+    measurement that rolls (≥ :data:`GROWN_RAD`) is on a branch that rolls and one that does not
+    on one that does not; of two that both fit, the nearer in amplitude. ``states``: from the
+    small start, then (optionally) from the large one; None is a capsize.
+    """
+    if len(states) == 1:
+        return states[0], "small"
+    amp = [capsize if st is None else float(st.amplitude) for st in states]
+    cap = [st is None for st in states]
+    if not bool(branches_differ(amp[0], amp[1], capsized_small=cap[0], capsized_large=cap[1])):
+        return states[0], "both"
+    measured = r.amplitude_only if r.amplitude_only is not None else float("nan")
+    meas_rolls = measured >= GROWN_RAD
+    rolls = [(not c) and a >= GROWN_RAD for a, c in zip(amp, cap)]
+    if rolls[0] != rolls[1]:
+        k = 0 if rolls[0] == meas_rolls else 1
+    else:
+        k = int(abs(amp[1] - measured) < abs(amp[0] - measured))
+    return states[k], ("small", "large")[k]
 
 
 def motion_amplitude(t: np.ndarray, x: np.ndarray, omega_e: float) -> tuple[float, float]:
@@ -469,6 +512,10 @@ class Variant:
     rung: str = "gz"
     #: relative change of the roll radius of gyration k_xx [1]
     kxx_rel: float = 0.0
+    #: the flare above the calm waterline scaled by this factor [1] (rollkit.geometry.transforms)
+    flare: float = 1.0
+    #: the bilge's fullness change [1] (rollkit.geometry.transforms; same displacement and GM)
+    bilge: float = 0.0
 
     @property
     def ship_expressible(self) -> bool:
@@ -494,6 +541,10 @@ def variant_for(cause: str | None, value: float | Sequence[float]) -> Variant:
     value = float(np.asarray(value, float).ravel()[0])
     if cause == "kxx":
         return Variant(kxx_rel=float(value))
+    if cause == "flare":
+        return Variant(flare=float(value))
+    if cause == "bilge":
+        return Variant(bilge=float(value))
     if cause == "damping_large_amplitude":
         return Variant(damping_growth=float(value))
     if cause == "bilge_keel":
@@ -507,10 +558,11 @@ def variant_for(cause: str | None, value: float | Sequence[float]) -> Variant:
 
 
 def combined(a: Variant, b: Variant) -> Variant:
-    """Two variants at once (restoring changes and delays add, damping factors multiply)."""
+    """Two variants at once (restoring changes, delays and bilge changes add, damping and flare factors multiply)."""
     return Variant(restoring=a.restoring.combined(b.restoring), damping_growth=a.damping_growth + b.damping_growth,
                    bilge_keel=a.bilge_keel * b.bilge_keel, delay_s=a.delay_s + b.delay_s,
-                   rung=a.rung if a.rung != "gz" else b.rung, kxx_rel=a.kxx_rel + b.kxx_rel)
+                   rung=a.rung if a.rung != "gz" else b.rung, kxx_rel=a.kxx_rel + b.kxx_rel,
+                   flare=a.flare * b.flare, bilge=a.bilge + b.bilge)
 
 
 def _near(grid: np.ndarray, value: float, n: int = 7) -> np.ndarray:
@@ -558,42 +610,75 @@ class HullModel:
             self.coefficients = decay_coefficients(self.fit) if self.fit is not None else None
         self._base: dict[tuple, ViscousRollDamping] = {}
         self._roll_damping_for = roll_damping_for
-        self._hull: dict[str, HullSimulator] = {}
+        self._hull: dict[tuple, HullSimulator | GZSimulator] = {}
+        self._forms: dict[tuple, Ship] = {}
 
-    def variant_ship(self, kg_m: float = 0.0, kxx_rel: float = 0.0) -> Ship:
-        """The ship file with KG raised by ``kg_m`` [m] and k_xx scaled by ``1 + kxx_rel``."""
-        if not kg_m and not kxx_rel:
+    def variant_ship(self, kg_m: float = 0.0, kxx_rel: float = 0.0, flare: float = 1.0, bilge: float = 0.0) -> Ship:
+        """The ship file with KG raised by ``kg_m`` [m], k_xx scaled by ``1 + kxx_rel`` and its form changed.
+
+        ``flare``, ``bilge``: :func:`rollkit.geometry.transforms.ship_with_form` (the flare above
+        the calm waterline scaled, the bilge fuller or slacker at the same displacement and GM;
+        built once per form). ``kg_m`` is then added to the form's KG.
+        """
+        if not kg_m and not kxx_rel and flare == 1.0 and bilge == 0.0:
             return self.ship
         if not 1.0 + kxx_rel > 0.2:
             raise ValueError(f"kxx_rel must be > -0.8, got {kxx_rel!r}")
-        return dataclasses.replace(self.ship, kg_m=float(self.ship.kg_m) + float(kg_m),
+        base = self.form_ship(flare, bilge)
+        return dataclasses.replace(base, kg_m=float(base.kg_m) + float(kg_m),
                                    kxx_m=float(self.ship.kxx_m) * (1.0 + float(kxx_rel)))
 
-    def simulator(self, rung: str, restoring: RestoringChange | None = None, kxx_rel: float = 0.0):
+    def form_ship(self, flare: float = 1.0, bilge: float = 0.0) -> Ship:
+        """The ship file with its hull's form changed (cached; identity: the ship itself)."""
+        from rollkit.geometry.transforms import ship_with_form
+
+        key = (round(float(flare), 9), round(float(bilge), 9))
+        if key == (1.0, 0.0):
+            return self.ship
+        if key not in self._forms:
+            self._forms[key] = ship_with_form(self.ship, flare=key[0], bilge=key[1])
+        return self._forms[key]
+
+    def simulator(self, rung: str, restoring: RestoringChange | None = None, kxx_rel: float = 0.0,
+                  flare: float = 1.0, bilge: float = 0.0):
         """The rung's simulator of a variant (built once per variant ship).
 
         On ``gz`` the restoring change is applied to the shared tables (with the analyst's
         :attr:`base_restoring`) and a k_xx change is a copy with that ship (the tables do not
-        depend on it). On ``3dof``/``6dof`` a KG change is a ship file with that KG, a heeling arm
-        a transverse offset of G and a k_xx change a ship with that k_xx; other restoring
-        changes have no hook there (ValueError).
+        depend on it); a change of the hull's form (``flare``, ``bilge``) is a simulator of that
+        ship with its own GZ tables, the base ship's radiation model (the flare is above the
+        waterline, where strip theory does not look; the bilge change's effect on A44 and B44 is
+        left out) and the same restoring change. On ``3dof``/``6dof`` a KG change is a ship file
+        with that KG, a heeling arm a transverse offset of G, a k_xx change a ship with that k_xx
+        and a form change a ship with that hull (same radiation model); other restoring changes
+        have no hook there (ValueError).
         """
         restoring = restoring if restoring is not None else RestoringChange()
         if rung == "gz":
-            sim = self.gz.with_restoring(self.base_restoring.combined(restoring)) if not (
-                restoring.is_identity and self.base_restoring.is_identity) else self.gz
+            if flare != 1.0 or bilge != 0.0:
+                key = ("gz-form", round(float(flare), 9), round(float(bilge), 9))
+                if key not in self._hull:
+                    self._hull[key] = GZSimulator(self.form_ship(flare, bilge), radiation_model=self.rad, smith=True,
+                                                  capsize_angle_rad=self.capsize)
+                form_gz = self._hull[key]
+            else:
+                form_gz = self.gz
+            sim = form_gz.with_restoring(self.base_restoring.combined(restoring)) if not (
+                restoring.is_identity and self.base_restoring.is_identity) else form_gz
             if kxx_rel:
                 import copy
 
                 sim = copy.copy(sim)
-                sim.ship = self.variant_ship(0.0, kxx_rel)
+                sim.ship = self.variant_ship(0.0, kxx_rel, flare, bilge)
             return sim
         if not (restoring.ship_expressible and self.base_restoring.is_identity):
             raise ValueError(f"the {rung} rung takes a KG change, a transverse G and a k_xx change only "
                              "(no hook for a GZ-table correction)")
-        key = (rung, round(float(restoring.kg_m), 9), round(float(restoring.heel_arm_m), 9), round(float(kxx_rel), 9))
+        key = (rung, round(float(restoring.kg_m), 9), round(float(restoring.heel_arm_m), 9), round(float(kxx_rel), 9),
+               round(float(flare), 9), round(float(bilge), 9))
         if key not in self._hull:
-            self._hull[key] = HullSimulator(self.variant_ship(restoring.kg_m, kxx_rel), rung, radiation_model=self.rad,
+            self._hull[key] = HullSimulator(self.variant_ship(restoring.kg_m, kxx_rel, flare, bilge), rung,
+                                            radiation_model=self.rad,
                                             capsize_angle_rad=self.capsize, smith=True,
                                             heel_arm_m=float(restoring.heel_arm_m))
         return self._hull[key]
@@ -640,11 +725,13 @@ class HullModel:
 @dataclass
 class Prediction:
     obs: Observations
+    #: per run, the branch its measurement is compared with ("small", "large", "both"; None: not simulated)
+    branch: list | None = None
 
 
 def _simulator_key(u: Variant) -> tuple:
-    """What a variant's simulator depends on (:meth:`HullModel.simulator`): its rung, restoring and k_xx."""
-    return u.rung, u.restoring, u.kxx_rel
+    """What a variant's simulator depends on (:meth:`HullModel.simulator`): rung, restoring, k_xx and hull form."""
+    return u.rung, u.restoring, u.kxx_rel, u.flare, u.bilge
 
 
 def _carry(x: np.ndarray, b_gz: np.ndarray, b_rung: np.ndarray, phase: np.ndarray | bool = False) -> np.ndarray:
@@ -662,12 +749,19 @@ def _run_duration(r: RunData, duration: float) -> float:
     return duration if r.time is None else float(r.time[-1] - r.time[0])
 
 
+def _starts(r: RunData) -> list[float]:
+    return [r.roll0] + ([r.roll0_large] if r.roll0_large is not None else [])
+
+
 def _run_jobs(model: HullModel, jobs: Sequence[tuple[Variant, int]], runs: Sequence[RunData], a_ref: float,
-              duration: float, motions: dict | None = None) -> dict:
+              duration: float, motions: dict | None = None, branches: dict | None = None) -> dict:
     """Steady states of ``(variant, run index)`` jobs (variants without delay): ``{(variant, j): state}``.
 
     ``motions``, when given, is filled with ``{(variant, j): (heave amplitude, pitch amplitude, 0, 0)}``
     of the 3dof/6dof jobs (:func:`motion_amplitude`; the gz rung has no heave or pitch).
+    A run with a large start (:attr:`RunData.roll0_large`) is simulated from both starts in the
+    same batch and the state of :func:`_pick_branch` kept; ``branches``, when given, is filled
+    with ``{(variant, j): "small" | "large" | "both"}``.
 
     Jobs of one simulator (rung, restoring, k_xx) share its calls: on ``gz`` one batch per run
     (every damping of the group at once), on ``3dof``/``6dof`` one batch of every job of the group.
@@ -676,8 +770,9 @@ def _run_jobs(model: HullModel, jobs: Sequence[tuple[Variant, int]], runs: Seque
     groups: dict[tuple, list[tuple[Variant, int]]] = {}
     for u, j in jobs:
         groups.setdefault(_simulator_key(u), []).append((u, j))
-    for (rung, restoring, kxx), members in groups.items():
-        sim = model.simulator(rung, restoring, kxx)
+    for key, members in groups.items():
+        rung = key[0]
+        sim = model.simulator(*key)
         if rung == "gz":
             by_run: dict[int, list[Variant]] = {}
             for u, j in members:
@@ -686,27 +781,41 @@ def _run_jobs(model: HullModel, jobs: Sequence[tuple[Variant, int]], runs: Seque
                 r = runs[j]
                 omega = model.gz.roll_frequency(r.wave)
                 dampers = [model.damping(u, omega, a_ref, rung) for u in us]
+                starts = _starts(r)
                 t, rolls, _cap = sim.simulate(r.wave, duration_s=_run_duration(r, duration),
-                                              roll0_rad=np.full(len(us), r.roll0), roll_damping=dampers, arrays=True)
+                                              roll0_rad=np.repeat(starts, len(us)), roll_damping=dampers * len(starts),
+                                              arrays=True)
+                we = r.wave.encounter_frequency(0.0)
                 for b, u in enumerate(us):
-                    out[(u, j)] = _run_observation(t, rolls[b], r.wave_phase, r.wave.encounter_frequency(0.0),
-                                                   model.capsize)
+                    sts = [_run_observation(t, rolls[k * len(us) + b], r.wave_phase, we, model.capsize)
+                           for k in range(len(starts))]
+                    out[(u, j)], label = _pick_branch(r, sts, model.capsize)
+                    if branches is not None:
+                        branches[(u, j)] = label
         else:
             dur = max(_run_duration(runs[j], duration) for _u, j in members)
-            ds = sim.simulate(waves=[runs[j].wave for _u, j in members], duration_s=dur,
-                              roll0_rad=np.array([runs[j].roll0 for _u, j in members]),
+            batch = [(u, j, k, x0) for u, j in members for k, x0 in enumerate(_starts(runs[j]))]
+            ds = sim.simulate(waves=[runs[j].wave for _u, j, _k, _x in batch], duration_s=dur,
+                              roll0_rad=np.array([x0 for _u, _j, _k, x0 in batch]),
                               roll_damping=[model.damping(u, model.gz.roll_frequency(runs[j].wave), a_ref, rung)
-                                            for u, j in members], analyse=False)
+                                            for u, j, _k, _x in batch], analyse=False)
             t = ds["time"].values
-            for b, (u, j) in enumerate(members):
+            found: dict = {}
+            for b, (u, j, k, _x) in enumerate(batch):
                 keep = t <= _run_duration(runs[j], duration) + 1e-9
                 we = runs[j].wave.encounter_frequency(0.0)
-                out[(u, j)] = _run_observation(t[keep], ds["roll"].values[b][keep], runs[j].wave_phase, we,
-                                               model.capsize)
+                st = _run_observation(t[keep], ds["roll"].values[b][keep], runs[j].wave_phase, we, model.capsize)
+                mo = None
                 if motions is not None:
-                    h = motion_amplitude(t[keep], ds["heave"].values[b][keep], we)[0]
-                    p = motion_amplitude(t[keep], ds["pitch"].values[b][keep], we)[0]
-                    motions[(u, j)] = (h, p, 0.0, 0.0)
+                    mo = (motion_amplitude(t[keep], ds["heave"].values[b][keep], we)[0],
+                          motion_amplitude(t[keep], ds["pitch"].values[b][keep], we)[0], 0.0, 0.0)
+                found.setdefault((u, j), []).append((st, mo))
+            for (u, j), got in found.items():
+                out[(u, j)], label = _pick_branch(runs[j], [st for st, _mo in got], model.capsize)
+                if motions is not None:
+                    motions[(u, j)] = got[0 if label in ("small", "both") else 1][1]
+                if branches is not None:
+                    branches[(u, j)] = label
     return out
 
 
@@ -722,8 +831,9 @@ def _decay_jobs(model: HullModel, variants: Sequence[Variant], decays: Sequence[
     groups: dict[tuple, list[Variant]] = {}
     for u in variants:
         groups.setdefault(_simulator_key(u), []).append(u)
-    for (rung, restoring, kxx), members in groups.items():
-        sim = model.simulator(rung, restoring, kxx)
+    for key, members in groups.items():
+        rung = key[0]
+        sim = model.simulator(*key)
         pairs = [(u, di) for u in members for di in range(len(decays))]
         kw = dict(duration_s=max(d.duration for d in decays), roll0_rad=np.array([decays[di].x0 for _u, di in pairs]),
                   roll_damping=[model.damping(u, model.omega0, a_ref, rung) for u, _di in pairs], sample_dt_s=0.1)
@@ -784,7 +894,8 @@ def _simulate(model: HullModel, variants: Sequence[Variant], runs: Sequence[RunD
     idx = list(range(len(runs))) if run_subset is None else list(run_subset)
     uniq = list(dict.fromkeys(dataclasses.replace(v, delay_s=0.0) for v in variants))
     mo: dict = {}
-    states = _run_jobs(model, [(u, j) for u in uniq for j in idx], runs, a_ref, duration, mo)
+    br: dict = {}
+    states = _run_jobs(model, [(u, j) for u in uniq for j in idx], runs, a_ref, duration, mo, br)
     if run_subset is None:
         dec_ext = _decay_jobs(model, uniq, decays, a_ref)
     else:
@@ -802,7 +913,7 @@ def _simulate(model: HullModel, variants: Sequence[Variant], runs: Sequence[RunD
             obs.run_amplitude[skip] = np.nan
         if mapping is not None and v.rung == "gz":
             obs = mapping.apply(obs)
-        out.append(Prediction(obs))
+        out.append(Prediction(obs, [br.get((u, j)) for j in range(len(runs))]))
     return out
 
 
@@ -1144,7 +1255,11 @@ def diagnose_hull(ship: Ship, decay_records: Sequence[xr.Dataset], runs: Sequenc
                          # what else the baseline gets wrong (None: not measured, or not grown)
                          "measured_onset_s": sec(m.run_onset[j]), "baseline_onset_s": sec(b.run_onset[j]),
                          "measured_phase_deg": deg(m.run_phase[j]), "baseline_phase_deg": deg(b.run_phase[j]),
-                         "measured_mean_deg": deg(m.run_mean[j]), "baseline_mean_deg": deg(b.run_mean[j])})
+                         "measured_mean_deg": deg(m.run_mean[j]), "baseline_mean_deg": deg(b.run_mean[j]),
+                         # the branch each prediction is compared on (runs with a large start too)
+                         "baseline_branch": (base.branch or [None] * len(rdata))[j],
+                         "extended_branch": (None if ext is None or named is None or named.prediction is None
+                                             or named.prediction.branch is None else named.prediction.branch[j])})
     evidence = [{"cause": c.cause, "parameter": c.parameter, "value": c.value,
                  **({"values": {name: value for _c, name, value in c.pair}} if c.pair else {}),
                  "delta_loglik": c.delta_loglik,

@@ -14,7 +14,8 @@ __all__ = ["diagnose_hull_command", "change_text", "not_pinned_down"]
 _CHANGE = {"kg_m": ("ΔKG", "m", 1.0), "heel_arm_m": ("y_G", "m", 1.0), "kxx_rel": ("Δk_xx", "%", 100.0),
            "hardening": ("Δ hardening", "", 1.0), "mean_shift": ("Δ mean GZ change", "", 1.0),
            "modulation": ("Δ GZ modulation", "", 1.0), "growth": ("damping growth", "", 1.0),
-           "effectiveness": ("bilge-keel effectiveness ×", "", 1.0), "delay_s": ("sensor delay", "s", 1.0)}
+           "effectiveness": ("bilge-keel effectiveness ×", "", 1.0), "delay_s": ("sensor delay", "s", 1.0),
+           "flare_factor": ("flare ×", "", 1.0), "bilge_fullness": ("bilge fullness", "", 1.0)}
 
 
 def change_text(name: str, value: float, ship=None) -> str:
@@ -22,6 +23,15 @@ def change_text(name: str, value: float, ship=None) -> str:
     sym, unit, f = _CHANGE.get(name, (name, "", 1.0))
     if name == "effectiveness":
         return f"bilge-keel effectiveness × {value:.2f}"
+    if name == "flare_factor":
+        return f"flare above the waterline × {value:.2f}"
+    if name == "bilge_fullness" and ship is not None:
+        from rollkit.geometry.transforms import bilge_radius_m, ship_with_form
+
+        other = ship_with_form(ship, bilge=value)
+        r0 = bilge_radius_m(ship.hull, ship.hull.waterline_height(ship.draft_m, ship.trim_m, ship.lpp_m))
+        r1 = bilge_radius_m(other.hull, other.hull.waterline_height(other.draft_m, other.trim_m, other.lpp_m))
+        return f"bilge fullness {value:+.2f} (midship bilge radius {r0:.2f} → {r1:.2f} m, same displacement and GM)"
     text = f"{sym} = {f * value:+.3g}" + (f" {unit}" if unit else "")
     if ship is not None and name == "kg_m":
         text += f" (KG {float(ship.kg_m):.2f} → {float(ship.kg_m) + value:.2f} m)"
@@ -158,12 +168,16 @@ def diagnose_hull_command(args: argparse.Namespace) -> int:
 def _amplitude_runs(path: str, ship) -> tuple[str, list]:
     """``--amplitudes TABLE.csv`` as amplitude-only runs (:func:`rollkit.core.amplitude_table.read_amplitude_table`).
 
+    How the tests were started is unknown: each is simulated from 2° and from 25° and its
+    measurement compared with the branch it can be on (:attr:`RunData.roll0_large`).
+
     Returns the uncertainty's source and the runs, named ``<file>:<test>``. Refused (one line naming
     the file, row and column): a speed other than 0 (the hull diagnosis takes zero-speed runs) and a
     heading the gz rung cannot take (|cos| < 0.05, beam seas).
     """
     from pathlib import Path
 
+    from rollkit.analysis.branches import LARGE_ROLL0_RAD, SMALL_ROLL0_RAD
     from rollkit.analysis.hull_diagnosis import RunData
     from rollkit.core.amplitude_table import check_lengths, read_amplitude_table
     from rollkit.core.io import RecordError
@@ -182,7 +196,7 @@ def _amplitude_runs(path: str, ship) -> tuple[str, list]:
             raise RecordError(path, f"row {n} (test {name}), column 'heading_deg': {math.degrees(heading):g} (the gz "
                                     "rung of the diagnosis needs a wave along the ship, |cos heading| >= 0.05)")
         wave = RegularWave(float(row["wave_height"]), float(row["wave_length"]), heading_rad=heading)
-        runs.append(RunData(f"{Path(path).name}:{name}", wave, math.radians(2.0),
+        runs.append(RunData(f"{Path(path).name}:{name}", wave, SMALL_ROLL0_RAD, roll0_large=LARGE_ROLL0_RAD,
                             amplitude_only=float(row["roll_amplitude"]), amplitude_sigma=float(row["sigma"])))
     return str(t.attrs["sigma_source"]), runs
 
@@ -214,6 +228,14 @@ def _what(e: dict) -> str:
     return change_text(e["parameter"], e["value"]) if e.get("parameter") else e["cause"]
 
 
+def _branch(label: str | None) -> str:
+    """How a prediction's branch reads after its amplitude (runs simulated from 2° and 25°)."""
+    from rollkit.analysis.branches import LARGE_ROLL0_RAD, SMALL_ROLL0_RAD
+
+    return {"large": f" [large-amplitude branch, from {math.degrees(LARGE_ROLL0_RAD):.0f} deg]",
+            "small": f" [branch from {math.degrees(SMALL_ROLL0_RAD):.0f} deg; the large one differs]"}.get(label, "")
+
+
 def _text(out: dict, ship, args, n_runs: int, n_decays: int) -> str:
     from rollkit.analysis.hull_diagnosis import GROWN_RAD
 
@@ -238,7 +260,8 @@ def _text(out: dict, ship, args, n_runs: int, n_decays: int) -> str:
             more += f"; phase off by {off:+.0f} deg"
         fit = "" if r.get("fitted_deg") is None else f", fitted {r['fitted_deg']:.1f} deg"
         lines.append(f"  {r['file']}: measured {r['measured_deg']:.1f} deg{unsettled}, baseline "
-                     f"{r['baseline_deg']:.1f} deg{cap}{fit}{ext}{more}")
+                     f"{r['baseline_deg']:.1f} deg{_branch(r.get('baseline_branch'))}{cap}{fit}{ext}"
+                     f"{_branch(r.get('extended_branch'))}{more}")
     changes = "; ".join(change_text(k, v, ship) for k, v in out["parameters"].items())
     c2 = out["chi2"]
     lines.append(f"cause: {out['cause']}" + (f" ({changes})" if changes else "")

@@ -22,6 +22,7 @@ Hairer, E., Norsett, S. P., Wanner, G. (1993). Solving Ordinary Differential Equ
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import operator
 from collections.abc import Callable, Mapping, Sequence
@@ -56,6 +57,7 @@ __all__ = [
     "draw_decay_case",
     "random_decay_case",
     "C11_T44_S",
+    "c11_decay_truths",
     "C11_OMEGA0",
     "C11_DECAY",
     "C11_INITIAL_HEELS_DEG",
@@ -741,13 +743,34 @@ C11_DURATION_S = 500.0
 C11_ABORT_PERIODS = 6.0
 
 
-def c11_decay_cases(seed: int = 2024) -> dict[float, DecayCase]:
+def c11_decay_truths(period_s: float = C11_T44_S) -> dict[float, DecayTruth]:
+    """The hidden C11 decay truths at another natural period, with the same damping curve ``ν_e(A)``.
+
+    :data:`C11_DECAY` is at T44 = 22.78 s. A ship with another calm-water roll period (another
+    k_xx) gets ``ω0' = 2π / period_s`` and the quadratic and cubic coefficients rescaled so that
+    the equivalent linear damping ``ν_e(A) = ν + (4/3π) ω0 α A + (3/8) ω0² β A²`` — what Fig. 2
+    shows — is unchanged: ``α' = α ω0/ω0'``, ``β' = β (ω0/ω0')²``. ``period_s = C11_T44_S`` gives
+    :data:`C11_DECAY` itself.
+    """
+    if not (math.isfinite(period_s) and 5.0 <= period_s <= 60.0):
+        raise ValueError(f"period_s must lie in [5, 60] s, got {period_s!r}")
+    if period_s == C11_T44_S:
+        return dict(C11_DECAY)
+    w = 2.0 * math.pi / float(period_s)
+    return {speed: dataclasses.replace(t, omega0=w, alpha=t.alpha * t.omega0 / w, beta=t.beta * (t.omega0 / w) ** 2)
+            for speed, t in C11_DECAY.items()}
+
+
+def c11_decay_cases(seed: int = 2024, period_s: float = C11_T44_S) -> dict[float, DecayCase]:
     """The C11 decay campaigns at 0 and 8 kn (full scale, 10 Hz, three runs, the third aborted).
 
     Parameters
     ----------
     seed : int
         Seed of the set; each speed gets its own child seed.
+    period_s : float
+        Natural roll period of the truths [s] (:func:`c11_decay_truths`; default Table 1's
+        T44, the committed set).
 
     Returns
     -------
@@ -755,7 +778,8 @@ def c11_decay_cases(seed: int = 2024) -> dict[float, DecayCase]:
         Campaign by forward speed [kn].
     """
     cases = {}
-    for (speed, truth), case_seed in zip(C11_DECAY.items(), _child_seeds(seed, len(C11_DECAY))):
+    truths = c11_decay_truths(period_s)
+    for (speed, truth), case_seed in zip(truths.items(), _child_seeds(seed, len(truths))):
         excitation = C11_EXCITATION[speed]
         t_release = QUIET_S + release_delay_s(truth, excitation)
         cases[speed] = DecayCase(
@@ -767,7 +791,7 @@ def c11_decay_cases(seed: int = 2024) -> dict[float, DecayCase]:
     return cases
 
 
-def write_c11_decay_set(directory: str | Path, seed: int = 2024) -> list[Path]:
+def write_c11_decay_set(directory: str | Path, seed: int = 2024, period_s: float = C11_T44_S) -> list[Path]:
     """Write the synthetic C11 decay records ``c11_<speed>kn_run<i>.csv`` into ``directory``.
 
     Parameters
@@ -776,6 +800,8 @@ def write_c11_decay_set(directory: str | Path, seed: int = 2024) -> list[Path]:
         Output directory (created if needed).
     seed : int
         Seed of the set (see :func:`c11_decay_cases`).
+    period_s : float
+        Natural roll period of the truths [s] (:func:`c11_decay_truths`).
 
     Returns
     -------
@@ -784,7 +810,7 @@ def write_c11_decay_set(directory: str | Path, seed: int = 2024) -> list[Path]:
     """
     directory = Path(directory)
     paths = []
-    for speed, case in c11_decay_cases(seed).items():
+    for speed, case in c11_decay_cases(seed, period_s).items():
         for ds in case.records():
             paths.append(write_csv(ds, directory / f"c11_{speed:g}kn_run{ds.attrs['run']}.csv"))
     return paths

@@ -37,7 +37,8 @@ from rollkit.viz.decay import Table, _finish_axes, _pyplot, house_style, table
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
 
-__all__ = ["COLORS", "branch_table", "fig_amplitudes", "fig_extrapolation", "fig_scale", "fig_traces", "fig_vs_measured",
+__all__ = ["COLORS", "branch_table", "fig_amplitudes", "fig_extrapolation", "fig_inference", "fig_scale", "fig_traces",
+           "fig_vs_measured", "inference_table",
            "loo_table", "model_table", "rung_table", "summary_table"]
 
 #: Colour per damping model and per rung (Okabe–Ito), measured black.
@@ -549,4 +550,116 @@ def fig_scale(loo: xr.Dataset, title: str = "") -> Figure:
                               f"{math.degrees(float(loo['loo_mae'])):.1f}° vs uncorrected "
                               f"{math.degrees(float(loo['uncorrected_mae'])):.1f}°")
         _finish_axes(ax)
+    return fig
+
+
+# --------------------------------------------------------------------------------------------
+# the ship inferred from Table 2 (rollkit.analysis.inference)
+# --------------------------------------------------------------------------------------------
+
+def _param_text(ds: xr.Dataset, i: int) -> str:
+    parts = []
+    for name in ds.data_vars:
+        if not str(name).startswith("param_"):
+            continue
+        v = float(ds[name].values[i])
+        if not math.isfinite(v):
+            continue
+        p = str(name)[len("param_"):]
+        parts.append(f"{p} {v:+.2f}" + (" m" if p.endswith("_m") else ""))
+    return ", ".join(parts) or "—"
+
+
+def inference_table(loo: xr.Dataset, damping: str = "ikeda", caption: str = "") -> Table:
+    """Per held-out test: the fold's extension, both branches, the compared one, the error; MAE last.
+
+    Parameters
+    ----------
+    loo : xarray.Dataset
+        :func:`rollkit.analysis.inference.leave_one_out`'s result.
+    damping : str
+        Which held-out damping to show (one of ``loo.damping``).
+    caption : str
+
+    Returns
+    -------
+    Table
+    """
+    if damping not in [str(d) for d in loo["damping"].values]:
+        raise ValueError(f"inference_table: damping {damping!r} not in {list(map(str, loo['damping'].values))}")
+    d = loo.sel(damping=damping)
+    rows = []
+    held = [i for i, f in enumerate(loo["fold"].values) if str(f) != "all"]
+    for i in held:
+        rows.append({"test": str(loo["fold"].values[i]),
+                     "cause": str(d["cause"].values[i]) + ("" if bool(d["named"].values[i]) else " (not named)"),
+                     "params": _param_text(loo, i),
+                     "meas": f"{math.degrees(float(d['measured'].values[i])):.1f}",
+                     "small": f"{math.degrees(float(d['small'].values[i])):.1f}",
+                     "large": f"{math.degrees(float(d['large'].values[i])):.1f}",
+                     "branch": str(d["compared_branch"].values[i]),
+                     "e": f"{math.degrees(float(d['error'].values[i])):+.1f}",
+                     "rolls": "yes" if bool(d["rolls"].values[i]) else "no"})
+    err = np.array([float(d["error"].values[i]) for i in held])
+    rolls = int(sum(bool(d["rolls"].values[i]) for i in held))
+    rows.append({"test": "MAE", "e": f"{math.degrees(float(np.mean(np.abs(err)))):.1f}",
+                 "rolls": f"{rolls} of {len(held)}"})
+    if "all" in [str(f) for f in loo["fold"].values]:
+        i = [str(f) for f in loo["fold"].values].index("all")
+        rows.append({"test": "all 8", "cause": str(d["cause"].values[i]) + (
+            "" if bool(d["named"].values[i]) else " (not named)"), "params": _param_text(loo, i)})
+    return table(rows, ["test", "cause", "params", "meas", "small", "large", "branch", "e", "rolls"],
+                 headers={"cause": "extension (fitted on the others)", "params": "fitted", "meas": "measured [deg]",
+                          "small": "from 2° [deg]", "large": "from 25° [deg]", "branch": "compared branch",
+                          "e": "held-out error [deg]", "rolls": "rolls"},
+                 caption=caption)
+
+
+def fig_inference(loos: Mapping[str, xr.Dataset], lambda_over_lpp: Mapping[str, float],
+                  wave_height_m: Mapping[str, float], *, damping: str = "ikeda", title: str = "") -> Figure:
+    """Held-out amplitudes of each inference against the measured ones, over λ/Lpp per wave height.
+
+    Parameters
+    ----------
+    loos : mapping of str to xarray.Dataset
+        Label -> :func:`rollkit.analysis.inference.leave_one_out` result.
+    lambda_over_lpp, wave_height_m : mapping of str to float
+        Per test name: λ/Lpp and H [m] (Table 2's).
+    damping : str
+    title : str
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    plt = _pyplot()
+    palette = ("#D55E00", "#0072B2", "#009E73", "#CC79A7")
+    heights = sorted({float(h) for h in wave_height_m.values()})
+    with house_style():
+        fig, axes = plt.subplots(1, len(heights), figsize=(3.6 * len(heights), 3.3), sharey=True, squeeze=False)
+        for ax, h in zip(axes[0], heights):
+            tests = sorted([t for t, hh in wave_height_m.items() if float(hh) == h], key=lambda t: lambda_over_lpp[t])
+            x = [lambda_over_lpp[t] for t in tests]
+            first = next(iter(loos.values()))
+            folds = [str(f) for f in first["fold"].values]
+            ax.plot(x, [math.degrees(float(first["measured"].values[folds.index(t)])) for t in tests], "-o",
+                    color=COLORS["measured"], label="measured (Table 2)")
+            for k, (label, ds) in enumerate(loos.items()):
+                d = ds.sel(damping=damping)
+                f = [str(v) for v in ds["fold"].values]
+                y = [math.degrees(float(d["predicted"].values[f.index(t)])) for t in tests]
+                rolls = [bool(d["rolls"].values[f.index(t)]) for t in tests]
+                col = palette[k % len(palette)]
+                ax.plot(x, y, "--", color=col, label=f"{label} (held out)")
+                ax.scatter([xi for xi, r in zip(x, rolls) if r], [yi for yi, r in zip(y, rolls) if r], color=col,
+                           zorder=3, s=22)
+                ax.scatter([xi for xi, r in zip(x, rolls) if not r], [yi for yi, r in zip(y, rolls) if not r],
+                           facecolor="white", edgecolor=col, zorder=3, s=22)
+            ax.set_title(f"H = {h:g} m")
+            ax.set_xlabel("λ/Lpp [-]")
+            _finish_axes(ax)
+        axes[0][0].set_ylabel("steady roll amplitude [deg]")
+        axes[0][-1].legend(loc="lower left", fontsize=7)
+        fig.suptitle(title or f"Each test predicted by a ship inferred from the other seven ({damping} damping; "
+                              "open: does not roll)", fontsize=9)
     return fig
