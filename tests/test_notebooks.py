@@ -33,7 +33,7 @@ SMOKE_PARAMETERS: dict[str, dict[str, object]] = {
                                            "radiation_omega_points": 16, "gz_heel_step_deg": 5.0, "gz_n_crest": 8,
                                            "decay_radiation": "strip", "sensitivity_variants": ["base", "damping x1.3"],
                                            "sensitivity_duration_s": 60.0, "sensitivity_workers": 1,
-                                           "t44_duration_s": 60.0},
+                                           "t44_duration_s": 60.0, "inference_duration_s": 60.0},
     "05_damping_contribution.ipynb": {"damping_models": ["decay", "none"], "lambda_over_lpp": "0.8,1.2",
                                       "wave_height_m": "6", "speed_kn": "0,10", "polar_speed_kn": "5",
                                       "polar_heading_deg": "0,180", "duration_s": 300.0, "compare_6dof": True,

@@ -122,3 +122,27 @@ def test_decay_records_at_another_period_are_analysed_at_that_period(tmp_path):
     paths = write_c11_decay_set(tmp_path, period_s=26.9)
     fit = fit_decay([read_record(p) for p in paths if "0kn" in p.name], ode=False)
     assert 2 * math.pi / float(fit.omega0) == pytest.approx(26.9, rel=0.01)
+
+
+def test_physical_ranges_of_the_committed_ship_and_of_a_written_form_change(tmp_path):
+    from rollkit.analysis.extended_ship import write_extended_ship
+    from rollkit.analysis.inference import PHYSICAL_RANGES, in_physical_ranges
+    from rollkit.geometry.transforms import bilge_radius_m
+    from rollkit.ship import load_ship
+
+    base = in_physical_ranges(SHIP, SHIP)
+    assert base["kxx_over_beam"][0] == pytest.approx(9.1047 / 40.0, rel=1e-3) and not base["kxx_over_beam"][1]
+    assert base["flare_factor"] == (1.0, True) and base["gm_change_m"] == (0.0, True)
+    written = write_extended_ship(SHIP, "flare+bilge", {"flare_factor": 0.5, "bilge_fullness": 0.4},
+                                  tmp_path / "form.json")
+    assert written.hull == "form_offsets.csv" and (tmp_path / "form_offsets.csv").exists()
+    ship, ref = load_ship(written.path), load_ship(SHIP)
+    # the same displacement and GM; the bilge change moved the draught and KG
+    assert ship.displacement_t == pytest.approx(ref.displacement_t, rel=2e-4)
+    assert ship.gm_m == pytest.approx(ref.gm_m, abs=2e-3)
+    assert ship.draft_m < ref.draft_m and ship.kg_m < ref.kg_m
+    got = in_physical_ranges(written.path, SHIP)
+    assert got["flare_factor"][0] == pytest.approx(0.5, abs=0.02) and got["flare_factor"][1]
+    r0 = bilge_radius_m(ref.hull, ref.hull.waterline_height(ref.draft_m))
+    assert got["bilge_radius_m"][0] < r0 and got["bilge_radius_m"][1]
+    assert set(got) == set(PHYSICAL_RANGES)

@@ -133,3 +133,22 @@ def test_draft_for_volume_inverts_a_box():
 def test_transforms_reject_bad_input(call, message):
     with pytest.raises(ValueError, match=message):
         call(round_bilge_prism())
+
+
+def test_gz_simulator_with_form_is_a_simulator_of_the_transformed_ship():
+    from rollkit.dynamics.hull import GZSimulator, RegularWave
+    from rollkit.hydrodynamics.retardation import DEFAULT_OMEGA, RadiationModel
+
+    ship = ship_of(flared_prism())
+    rad = RadiationModel.from_ship(ship, 0.0, omega=np.linspace(DEFAULT_OMEGA[0], DEFAULT_OMEGA[-1], 10))
+    base = GZSimulator(ship, radiation_model=rad, smith=True, heel_step_deg=2.0, n_crest=8)
+    half = base.with_form(flare=0.5)
+    assert base.with_form(flare=0.5) is half and base.with_form() is base
+    direct = GZSimulator(ship_with_form(ship, flare=0.5), radiation_model=rad, smith=True, heel_step_deg=2.0,
+                         n_crest=8)
+    wave = RegularWave(2.0, 100.0)
+    np.testing.assert_array_equal(half.table(wave), direct.table(wave))
+    assert not np.allclose(half.table(wave), base.table(wave))
+    t1, r1, _c = half.simulate(wave, duration_s=120.0, roll0_rad=np.array([0.1]), arrays=True)
+    t2, r2, _c = direct.simulate(wave, duration_s=120.0, roll0_rad=np.array([0.1]), arrays=True)
+    np.testing.assert_allclose(r1, r2, rtol=0, atol=1e-12)

@@ -610,15 +610,14 @@ class HullModel:
             self.coefficients = decay_coefficients(self.fit) if self.fit is not None else None
         self._base: dict[tuple, ViscousRollDamping] = {}
         self._roll_damping_for = roll_damping_for
-        self._hull: dict[tuple, HullSimulator | GZSimulator] = {}
-        self._forms: dict[tuple, Ship] = {}
+        self._hull: dict[tuple, HullSimulator] = {}
 
     def variant_ship(self, kg_m: float = 0.0, kxx_rel: float = 0.0, flare: float = 1.0, bilge: float = 0.0) -> Ship:
         """The ship file with KG raised by ``kg_m`` [m], k_xx scaled by ``1 + kxx_rel`` and its form changed.
 
         ``flare``, ``bilge``: :func:`rollkit.geometry.transforms.ship_with_form` (the flare above
         the calm waterline scaled, the bilge fuller or slacker at the same displacement and GM;
-        built once per form). ``kg_m`` is then added to the form's KG.
+        built once per form, :meth:`form_ship`). ``kg_m`` is then added to the form's KG.
         """
         if not kg_m and not kxx_rel and flare == 1.0 and bilge == 0.0:
             return self.ship
@@ -629,15 +628,8 @@ class HullModel:
                                    kxx_m=float(self.ship.kxx_m) * (1.0 + float(kxx_rel)))
 
     def form_ship(self, flare: float = 1.0, bilge: float = 0.0) -> Ship:
-        """The ship file with its hull's form changed (cached; identity: the ship itself)."""
-        from rollkit.geometry.transforms import ship_with_form
-
-        key = (round(float(flare), 9), round(float(bilge), 9))
-        if key == (1.0, 0.0):
-            return self.ship
-        if key not in self._forms:
-            self._forms[key] = ship_with_form(self.ship, flare=key[0], bilge=key[1])
-        return self._forms[key]
+        """The ship file with its hull's form changed (that of :meth:`GZSimulator.with_form`; identity: the ship)."""
+        return self.gz.with_form(flare, bilge).ship
 
     def simulator(self, rung: str, restoring: RestoringChange | None = None, kxx_rel: float = 0.0,
                   flare: float = 1.0, bilge: float = 0.0):
@@ -646,7 +638,8 @@ class HullModel:
         On ``gz`` the restoring change is applied to the shared tables (with the analyst's
         :attr:`base_restoring`) and a k_xx change is a copy with that ship (the tables do not
         depend on it); a change of the hull's form (``flare``, ``bilge``) is a simulator of that
-        ship with its own GZ tables, the base ship's radiation model (the flare is above the
+        ship with its own GZ tables (:meth:`GZSimulator.with_form`, kept on the gz simulator, so
+        models sharing it share them), the base ship's radiation model (the flare is above the
         waterline, where strip theory does not look; the bilge change's effect on A44 and B44 is
         left out) and the same restoring change. On ``3dof``/``6dof`` a KG change is a ship file
         with that KG, a heeling arm a transverse offset of G, a k_xx change a ship with that k_xx
@@ -655,14 +648,7 @@ class HullModel:
         """
         restoring = restoring if restoring is not None else RestoringChange()
         if rung == "gz":
-            if flare != 1.0 or bilge != 0.0:
-                key = ("gz-form", round(float(flare), 9), round(float(bilge), 9))
-                if key not in self._hull:
-                    self._hull[key] = GZSimulator(self.form_ship(flare, bilge), radiation_model=self.rad, smith=True,
-                                                  capsize_angle_rad=self.capsize)
-                form_gz = self._hull[key]
-            else:
-                form_gz = self.gz
+            form_gz = self.gz.with_form(flare, bilge)   # kept on the (shareable) gz simulator
             sim = form_gz.with_restoring(self.base_restoring.combined(restoring)) if not (
                 restoring.is_identity and self.base_restoring.is_identity) else form_gz
             if kxx_rel:

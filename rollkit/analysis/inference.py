@@ -32,8 +32,19 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-__all__ = ["FULL", "PHYSICAL", "leave_one_out"]
+__all__ = ["FULL", "PHYSICAL", "PHYSICAL_RANGES", "branch_prediction", "in_physical_ranges", "leave_one_out",
+           "predict_table"]
 
+#: The ranges an inferred C11 must respect to be a ship one could build (data/README.md says where
+#: each stands): dry roll radius over the beam — the 2008 IS Code's weather-criterion C gives the
+#: *virtual* radius C B ≈ 0.33 B for this ship (0.285 B dry with strip theory's A44); 0.25–0.40 B dry
+#: is our working range for containerships (no citable public source in the stored material); the
+#: flare factor of rollkit.geometry.transforms (0: wall-sided; 1.5: the reconstruction's 40°/45°
+#: ends at 52°/56°); the midship bilge radius [m] (the reconstruction's 3.9 m; ±50 %, ours); the
+#: upright GM within ±0.4 m of Table 1's 0.993 m (a KG change moves it; a larger one contradicts the
+#: stated GM rather than reading it).
+PHYSICAL_RANGES = {"kxx_over_beam": (0.25, 0.40), "flare_factor": (0.0, 1.5), "bilge_radius_m": (2.0, 5.9),
+                   "gm_change_m": (-0.4, 0.4)}
 #: The physical candidates (a ship file carries each: rollkit.analysis.extended_ship).
 PHYSICAL = ("kxx", "kg", "flare", "bilge", "bilge_keel")
 #: The physical candidates and the free GZ corrections (the gz rung's model_changes).
@@ -91,23 +102,15 @@ def leave_one_out(ship_path: str | Path, table: xr.Dataset, *, candidates: Seque
         ``predicted`` [rad] (the compared branch), ``error`` [rad] and ``rolls`` (the compared
         branch sustains parametric roll).
     """
-    from rollkit.analysis.branches import LARGE_ROLL0_RAD, SMALL_ROLL0_RAD, compare_with_branches
     from rollkit.analysis.extended_ship import write_extended_ship
     from rollkit.analysis.hull_diagnosis import HullModel, amplitude_runs, diagnose_hull
-    from rollkit.core.signals import steady_state
-    from rollkit.dynamics.hull import RegularWave
-    from rollkit.dynamics.ladder import simulate_ship
     from rollkit.hydrodynamics.retardation import RadiationModel
     from rollkit.ship import load_ship
 
     say = progress or (lambda _m: None)
     ship_path = Path(ship_path)
     ship = load_ship(ship_path)
-    tests = [str(t) for t in table["test"].values]
-    waves = [RegularWave(float(table["wave_height"].sel(test=t)), float(table["wave_length"].sel(test=t)),
-                         heading_rad=float(table["heading"].sel(test=t))) for t in tests]
-    measured = np.array([float(table["roll_amplitude"].sel(test=t)) for t in tests])
-    sigma = np.array([float(table["sigma"].sel(test=t)) for t in tests])
+    tests, waves, measured, sigma = _table_runs(table)
     folds = list(tests) + ["all"] if folds is None else [str(f) for f in folds]
     unknown = [f for f in folds if f != "all" and f not in tests]
     if unknown:
@@ -135,40 +138,158 @@ def leave_one_out(ship_path: str | Path, table: xr.Dataset, *, candidates: Seque
                    "chi2": float(res.chi2["final"]), "n_obs": int(res.chi2["n_obs"]), "pred": {}}
             fold_ship = ship
             if cause != "none" and params:
-                written = write_extended_ship(ship_path, cause,
-                                              params, out_dir / f"fold_{fold}.json")
+                written = write_extended_ship(ship_path, cause, params, out_dir / f"fold_{fold}.json",
+                                              source="rollkit.analysis.inference.leave_one_out (the library "
+                                                     "of rollkit diagnose --write-ship)")
                 fold_ship = load_ship(written.path)
             if fold != "all":
                 j = tests.index(fold)
                 for kind in predict_damping:
                     coef = predict_coefficients if kind in ("decay", "coefficients") else None
-                    amps, caps, sett, ons = [], [], [], []
-                    for x0 in (SMALL_ROLL0_RAD, LARGE_ROLL0_RAD):
-                        ds = simulate_ship(fold_ship, rung="gz", roll_damping=kind, coefficients=coef, wave=waves[j],
-                                           duration_s=duration_s, roll0_rad=x0, radiation_model=rad)
-                        a = float(ds["steady_amplitude"].values.ravel()[0])
-                        if not math.isfinite(a) and not bool(ds["capsized"].values.ravel()[0]):
-                            # not settled (a beating roll): the amplitude of its last cycles, flagged unsettled
-                            a = float(steady_state(ds["time"].values, ds["roll"].values[0],
-                                                   waves[j].encounter_frequency(0.0)).amplitude)
-                        amps.append(a)
-                        caps.append(bool(ds["capsized"].values.ravel()[0]))
-                        sett.append(bool(ds["settled"].values.ravel()[0]))
-                        ons.append(bool(ds["onset_found"].values.ravel()[0]))
-                    pick = lambda k: {"amplitude": np.array([amps[k]]), "settled": np.array([sett[k]]),  # noqa: E731
-                                      "onset_found": np.array([ons[k]]), "capsized": np.array([caps[k]])}
-                    cmp = compare_with_branches(pick(0), pick(1), measured[[j]], capsize_angle_rad=model.capsize)
-                    branch = str(cmp["compared_branch"][0])
-                    row["pred"][kind] = {"small": amps[0], "large": amps[1], "branch": branch,
-                                         "predicted": float(cmp["branch_amplitude"][0]),
-                                         "error": float(cmp["branch_error"][0]),
-                                         "rolls": bool(cmp["sustained_large" if branch == "large"
-                                                           else "sustained_small"][0])}
+                    row["pred"][kind] = branch_prediction(fold_ship, waves[j], float(measured[j]), roll_damping=kind,
+                                                          coefficients=coef, radiation_model=rad,
+                                                          duration_s=duration_s, capsize_angle_rad=model.capsize)
             rows.append(row)
     finally:
         if tmp is not None:
             tmp.cleanup()
     return _dataset(rows, tests, measured, list(predict_damping), list(candidates), roll_damping)
+
+
+def in_physical_ranges(ship_path: str | Path, base_ship_path: str | Path) -> dict[str, tuple[float, bool]]:
+    """A ship file's k_xx/B, flare factor, bilge radius and GM change against :data:`PHYSICAL_RANGES`.
+
+    ``base_ship_path`` is the file it was inferred from (the flare factor and the GM change are
+    relative to it; the flare factor is read back from the offsets: the median ratio of the
+    half-breadths' excess over the waterline breadth, 1 when the hull is the base's).
+
+    Returns
+    -------
+    dict
+        Quantity -> (value, inside its range).
+    """
+    from rollkit.geometry.transforms import bilge_radius_m
+    from rollkit.ship import load_ship
+
+    ship, base = load_ship(ship_path), load_ship(base_ship_path)
+    out = {}
+    kb = float(ship.kxx_m) / float(ship.beam_m)
+    out["kxx_over_beam"] = kb
+    f = 1.0
+    if ship.hull.n_stations == base.hull.n_stations and not np.array_equal(ship.hull.y, base.hull.y):
+        zw = base.hull.waterline_height(base.draft_m, base.trim_m, base.lpp_m)
+        ratios = []
+        for i in range(base.hull.n_stations):
+            _x, y0, z0 = base.hull.station(i)
+            _x, y1, z1 = ship.hull.station(i)
+            yw = float(np.interp(zw[i], z0, y0))
+            top0, top1 = float(np.interp(z0[-1], z0, y0)) - yw, float(np.interp(z0[-1], z1, y1)) - yw
+            if abs(top0) > 0.5:
+                ratios.append(top1 / top0)
+        f = float(np.median(ratios)) if ratios else 1.0
+    out["flare_factor"] = f
+    out["bilge_radius_m"] = bilge_radius_m(ship.hull, ship.hull.waterline_height(ship.draft_m, ship.trim_m,
+                                                                                  ship.lpp_m))
+    out["gm_change_m"] = float(ship.gm_m) - float(base.gm_m)
+    return {k: (v, PHYSICAL_RANGES[k][0] - 1e-9 <= v <= PHYSICAL_RANGES[k][1] + 1e-9) for k, v in out.items()}
+
+
+def _table_runs(table: xr.Dataset) -> tuple[list[str], list, np.ndarray, np.ndarray]:
+    """An amplitude table's test names, regular waves, measured amplitudes [rad] and uncertainties [rad]."""
+    from rollkit.dynamics.hull import RegularWave
+
+    tests = [str(t) for t in table["test"].values]
+    waves = [RegularWave(float(table["wave_height"].sel(test=t)), float(table["wave_length"].sel(test=t)),
+                         heading_rad=float(table["heading"].sel(test=t))) for t in tests]
+    measured = np.array([float(table["roll_amplitude"].sel(test=t)) for t in tests])
+    sigma = np.array([float(table["sigma"].sel(test=t)) for t in tests])
+    return tests, waves, measured, sigma
+
+
+def branch_prediction(ship, wave, measured_rad: float, *, roll_damping: str = "ikeda", coefficients: dict | None = None,
+                      radiation_model=None, duration_s: float = 1200.0,
+                      capsize_angle_rad: float = math.radians(80.0)) -> dict:
+    """One test simulated on the gz rung from 2° and from 25° and compared with its measurement.
+
+    :func:`rollkit.dynamics.ladder.simulate_ship` (what ``rollkit simulate --ship ... --rung gz``
+    runs) twice; a run that does not settle (a beating roll) scores the amplitude of its last
+    cycles. :func:`rollkit.analysis.branches.compare_with_branches` takes the branch the
+    measurement can be on.
+
+    Returns
+    -------
+    dict
+        ``small``, ``large`` [rad] (the two starts' amplitudes), ``branch`` (``small``/``large``/
+        ``both``), ``predicted`` [rad], ``error`` [rad] and ``rolls`` (the compared branch
+        sustains parametric roll).
+    """
+    from rollkit.analysis.branches import LARGE_ROLL0_RAD, SMALL_ROLL0_RAD, compare_with_branches
+    from rollkit.core.signals import steady_state
+    from rollkit.dynamics.ladder import simulate_ship
+
+    runs = []
+    for x0 in (SMALL_ROLL0_RAD, LARGE_ROLL0_RAD):
+        ds = simulate_ship(ship, rung="gz", roll_damping=roll_damping, coefficients=coefficients, wave=wave,
+                           duration_s=duration_s, roll0_rad=x0, radiation_model=radiation_model,
+                           capsize_angle_rad=capsize_angle_rad)
+        cap = bool(ds["capsized"].values.ravel()[0])
+        a = float(ds["steady_amplitude"].values.ravel()[0])
+        if not math.isfinite(a) and not cap:
+            a = float(steady_state(ds["time"].values, ds["roll"].values[0], wave.encounter_frequency(0.0)).amplitude)
+        runs.append({"amplitude": np.array([a]), "settled": np.array([bool(ds["settled"].values.ravel()[0])]),
+                     "onset_found": np.array([bool(ds["onset_found"].values.ravel()[0])]),
+                     "capsized": np.array([cap])})
+    cmp = compare_with_branches(runs[0], runs[1], np.array([measured_rad]), capsize_angle_rad=capsize_angle_rad)
+    branch = str(cmp["compared_branch"][0])
+    return {"small": float(runs[0]["amplitude"][0]), "large": float(runs[1]["amplitude"][0]), "branch": branch,
+            "predicted": float(cmp["branch_amplitude"][0]), "error": float(cmp["branch_error"][0]),
+            "rolls": bool(cmp["sustained_large" if branch == "large" else "sustained_small"][0])}
+
+
+def predict_table(ship_path: str | Path, table: xr.Dataset, *, dampings: Sequence[str] = ("ikeda",),
+                  coefficients: dict | None = None, duration_s: float = 1200.0, radiation_model=None) -> xr.Dataset:
+    """Every test of an amplitude table on one ship file, both branches, per damping (not a prediction:
+    use it on a ship fitted to other data, e.g. the standard model on the inferred ship).
+
+    Returns
+    -------
+    xarray.Dataset
+        Over ``test`` and ``damping``: ``measured``, ``small``, ``large``, ``predicted``, ``error``
+        [rad], ``rolls``, ``compared_branch``; attrs ``mae_<damping>_deg`` and
+        ``mean_error_<damping>_deg`` (signed: positive = too high).
+    """
+    from rollkit.hydrodynamics.retardation import RadiationModel
+    from rollkit.ship import load_ship
+
+    ship = load_ship(ship_path)
+    rad = radiation_model if radiation_model is not None else RadiationModel.from_ship(ship, 0.0)
+    tests, waves, measured, _sigma = _table_runs(table)
+    keys = ("small", "large", "predicted", "error", "rolls", "branch")
+    got = {k: np.empty((len(tests), len(dampings)), dtype=object) for k in keys}
+    for i, (w, m) in enumerate(zip(waves, measured)):
+        for d, kind in enumerate(dampings):
+            p = branch_prediction(ship, w, float(m), roll_damping=kind,
+                                  coefficients=coefficients if kind in ("decay", "coefficients") else None,
+                                  radiation_model=rad, duration_s=duration_s)
+            for k in keys:
+                got[k][i, d] = p[k]
+    dims = ("test", "damping")
+    ds = xr.Dataset(
+        {"measured": ("test", measured, {"long_name": "measured steady amplitude", "units": "rad"}),
+         "small": (dims, got["small"].astype(float), {"long_name": "steady amplitude from 2 deg", "units": "rad"}),
+         "large": (dims, got["large"].astype(float), {"long_name": "steady amplitude from 25 deg", "units": "rad"}),
+         "predicted": (dims, got["predicted"].astype(float),
+                       {"long_name": "amplitude of the branch the measurement is compared with", "units": "rad"}),
+         "error": (dims, got["error"].astype(float), {"long_name": "simulated minus measured", "units": "rad"}),
+         "rolls": (dims, got["rolls"].astype(bool), {"long_name": "the compared branch sustains parametric roll",
+                                                     "units": "1"}),
+         "compared_branch": (dims, got["branch"], {"long_name": "small, large or both", "units": "1"})},
+        coords={"test": tests, "damping": list(dampings)}, attrs={"ship": str(ship_path)})
+    for d, kind in enumerate(dampings):
+        e = ds["error"].values[:, d]
+        ds.attrs[f"mae_{kind}_deg"] = float(np.degrees(np.mean(np.abs(e))))
+        ds.attrs[f"mean_error_{kind}_deg"] = float(np.degrees(np.mean(e)))
+    return ds
 
 
 def _dataset(rows: list[dict], tests: list[str], measured: np.ndarray, dampings: list[str],

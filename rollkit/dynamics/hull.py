@@ -650,6 +650,31 @@ class GZSimulator:
 
         self.restoring = restoring if restoring is not None else RestoringChange()
 
+    def with_form(self, flare: float = 1.0, bilge: float = 0.0) -> "GZSimulator":
+        """The same simulator on the ship with its hull's form changed (built once per form, kept on this one).
+
+        :func:`rollkit.geometry.transforms.ship_with_form` (the flare above the calm waterline
+        scaled by ``flare``, the bilge fuller or slacker by ``bilge`` at the same displacement and
+        GM); the radiation model, Smith effect, table resolution, capsize angle, damping and
+        restoring change are this simulator's, the GZ tables the new hull's own. Identity: self.
+        """
+        key = (round(float(flare), 9), round(float(bilge), 9))
+        if key == (1.0, 0.0):
+            return self
+        forms = self.__dict__.setdefault("_forms", {})
+        if key not in forms:
+            import copy
+
+            from rollkit.geometry.transforms import ship_with_form
+
+            other = copy.copy(self)
+            other.ship = ship_with_form(self.ship, flare=key[0], bilge=key[1])
+            other.mass = float(other.ship.mass_kg)
+            other._tables = {}
+            other._forms = {}
+            forms[key] = other
+        return forms[key]
+
     def with_restoring(self, restoring: "RestoringChange | None") -> "GZSimulator":
         """The same simulator with another restoring change, sharing the hull's GZ tables (no new hydrostatics)."""
         import copy
