@@ -9,8 +9,12 @@ them (minutes per menu: eight diagnoses and sixteen held-out runs per damping).
 
 Usage (from the repository root)::
 
-    python scripts/table2_inference.py --menu physical [--damping ikeda | FILE.json]
+    python scripts/table2_inference.py --menu physical [--damping ikeda | decay | FILE.json]
         [--predict ikeda,blended,decay] [--decay-coefficients FILE.json]
+    python scripts/table2_inference.py --menu physical --repredict decay   # stored folds, more dampings
+
+``--predict decay`` without ``--decay-coefficients`` takes the decay damping from synthetic decays
+at each fold ship's own calm period (:func:`rollkit.analysis.inference.synthetic_decay_coefficients`).
 """
 
 from __future__ import annotations
@@ -33,19 +37,40 @@ def main(argv: list[str] | None = None) -> int:
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--menu", choices=("physical", "full"), default="physical")
-    ap.add_argument("--damping", default="ikeda", help="ikeda, or a coefficient file nu/alpha/beta/omega (JSON)")
+    ap.add_argument("--damping", default="ikeda",
+                    help="ikeda, decay (the committed 0 kn decays' fit) or a coefficient file nu/alpha/beta/omega (JSON)")
     ap.add_argument("--predict", default="ikeda", help="dampings of the held-out runs, comma-separated")
     ap.add_argument("--decay-coefficients", default=None, help="coefficients for --predict decay (JSON)")
     ap.add_argument("--ship", default=str(ROOT / "data" / "c11" / "ship.json"))
     ap.add_argument("--duration-s", type=float, default=1200.0)
+    ap.add_argument("--repredict", default=None,
+                    help="add held-out predictions with these dampings to the stored folds (no refit), comma-separated")
     a = ap.parse_args(argv)
     coef, tag = None, "ikeda"
-    if a.damping != "ikeda":
+    if a.damping == "decay":   # the committed 0 kn decay records (SYNTHETIC), fitted as notebook 01 fits them
+        from rollkit.analysis.decay import fit_decay
+        from rollkit.analysis.table2 import decay_coefficients
+        from rollkit.core.io import read_record
+
+        records = [read_record(p) for p in sorted((ROOT / "data" / "c11" / "decay").glob("c11_0kn_run*.csv"))]
+        coef, tag = decay_coefficients(fit_decay(records, ode=False)), "decay"
+    elif a.damping != "ikeda":
         coef = json.loads(Path(a.damping).read_text())
         tag = Path(a.damping).stem
     pcoef = json.loads(Path(a.decay_coefficients).read_text()) if a.decay_coefficients else coef
     menu = PHYSICAL if a.menu == "physical" else FULL
     OUT.mkdir(parents=True, exist_ok=True)
+    if a.repredict:
+        import xarray as xr
+
+        from rollkit.analysis.inference import predict_folds
+
+        path = OUT / f"loo_{a.menu}_{tag}.nc"
+        ds = predict_folds(xr.load_dataset(path), a.ship, read_table2(), a.repredict.split(","), coefficients=pcoef,
+                           duration_s=a.duration_s)
+        write_netcdf(ds, path)
+        print(ds[["predicted", "error", "rolls", "compared_branch"]].to_dataframe())
+        return 0
     with tempfile.TemporaryDirectory() as tmp:
         ds = leave_one_out(a.ship, read_table2(), candidates=menu,
                            roll_damping="ikeda" if coef is None else "coefficients", coefficients=coef,

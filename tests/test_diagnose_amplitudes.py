@@ -119,6 +119,17 @@ def test_cli_flags_without_measurements_or_with_decay_damping_and_no_decays(tmp_
 
 # -- the command line: a larger roll radius from amplitudes alone, and the ship it writes -----------
 
+def _simulate_written(cache, ship: Path, test: str, branch: str | None) -> float:
+    """``rollkit simulate --ship SHIP --rung gz`` of a Table 2 test, started on the branch the diagnosis
+    compared (25° for ``large``, else 2°): its steady amplitude [deg]."""
+    row = next(r for r in TABLE2_ROWS if str(r[0]) == test)
+    sim = _cli(cache, "simulate", "--ship", str(ship), "--rung", "gz", "--roll-damping", "ikeda",
+               "--wave-height-m", str(row[2]), "--wave-length-m", str(row[1] * 262.0), "--duration-s", "1200",
+               "--roll0-deg", "25" if branch == "large" else "2", "--json")
+    assert sim.returncode == 0, sim.stderr
+    return json.loads(sim.stdout)["steady_amplitude_deg"]
+
+
 @pytest.fixture(scope="module")
 def kxx_truth(tmp_path_factory, shared_cache_dir):
     from rollkit.hydrodynamics.cache import cached_radiation_model
@@ -169,13 +180,7 @@ def test_cli_names_kxx_from_amplitudes_and_the_written_ship_reproduces_the_truth
     fitted = {r["file"].split(":")[1]: r["fitted_deg"] for r in d["runs"]}
     branch = {r["file"].split(":")[1]: r["extended_branch"] for r in d["runs"]}
     for test in ("309", "311", "314"):
-        row = next(r for r in TABLE2_ROWS if str(r[0]) == test)
-        start = "25" if branch[test] == "large" else "2"   # the branch the diagnosis compared
-        sim = _cli(shared_cache_dir, "simulate", "--ship", str(out_ship), "--rung", "gz", "--roll-damping", "ikeda",
-                   "--wave-height-m", str(row[2]), "--wave-length-m", str(row[1] * 262.0), "--duration-s", "1200",
-                   "--roll0-deg", start, "--json")
-        assert sim.returncode == 0, sim.stderr
-        a = json.loads(sim.stdout)["steady_amplitude_deg"]
+        a = _simulate_written(shared_cache_dir, out_ship, test, branch[test])
         assert a == pytest.approx(truth[test], abs=1.0), (test, a, truth[test])
         assert a == pytest.approx(fitted[test], abs=1.0), (test, a, fitted[test])
 
@@ -270,11 +275,5 @@ def test_cli_names_a_halved_flare_as_flare_not_kg(flare_truth, shared_cache_dir)
     assert written["kg_m"] == pytest.approx(json.loads(analyst.read_text())["kg_m"], abs=1e-9)
     branch = {r["file"].split(":")[1]: r["extended_branch"] for r in d["runs"]}
     for test in ("310", "313"):
-        row = next(r for r in TABLE2_ROWS if str(r[0]) == test)
-        start = "25" if branch[test] == "large" else "2"
-        sim = _cli(shared_cache_dir, "simulate", "--ship", str(out_ship), "--rung", "gz", "--roll-damping", "ikeda",
-                   "--wave-height-m", str(row[2]), "--wave-length-m", str(row[1] * 262.0), "--duration-s", "1200",
-                   "--roll0-deg", start, "--json")
-        assert sim.returncode == 0, sim.stderr
-        a = json.loads(sim.stdout)["steady_amplitude_deg"]
+        a = _simulate_written(shared_cache_dir, out_ship, test, branch[test])
         assert a == pytest.approx(truth[test], abs=1.5), (test, a, truth[test])

@@ -121,3 +121,25 @@ def test_cli_diagnose_on_the_hull(setup, tmp_path, shared_cache_dir):
     assert [r["file"].endswith(f"run{n}.csv") for r, (n, _w) in zip(d["runs"], plan)] == [True] * 2
     both = subprocess.run([*cmd[:4], "--model", "m.json", *cmd[4:]], capture_output=True, text=True, env=env)
     assert both.returncode == 2 and both.stderr.startswith("rollkit: error:") and "not both" in both.stderr
+
+
+def test_form_candidates_reach_every_rung_and_share_the_gz_tables(setup):
+    import numpy as np
+
+    from rollkit.geometry.transforms import ship_with_form
+
+    ship, rad, tank, plan = setup
+    model = hd.HullModel(ship, rad, roll_damping="ikeda", gz=tank.base_simulator)
+    v = hd.combined(hd.variant_for("flare", 0.5), hd.variant_for("kxx", 0.1))
+    assert (v.flare, v.kxx_rel, v.bilge) == (0.5, 0.1, 0.0) and v.ship_expressible
+    assert hd.variant_for("bilge", -0.2).bilge == -0.2
+    gz = model.simulator("gz", None, 0.0, 0.5, 0.0)
+    assert gz is tank.base_simulator.with_form(0.5)   # kept on the shared gz simulator
+    np.testing.assert_array_equal(gz.ship.hull.y, ship_with_form(ship, flare=0.5).hull.y)
+    kxx = model.simulator("gz", None, 0.1, 0.5, 0.0)
+    assert kxx.ship.kxx_m == pytest.approx(ship.kxx_m * 1.1) and kxx.ship.hull is gz.ship.hull
+    hull3 = model.simulator("3dof", None, 0.0, 1.0, 0.3)
+    formed = ship_with_form(ship, bilge=0.3)
+    assert hull3.ship.draft_m == pytest.approx(formed.draft_m) and hull3.ship.gm_m == pytest.approx(ship.gm_m, abs=1e-6)
+    ds = hull3.simulate(None, duration_s=60.0, roll0_rad=np.array([math.radians(5.0)]), analyse=False)
+    assert np.all(np.isfinite(ds["roll"].values)) and abs(float(ds["roll"].values[0, -1])) < math.radians(6.0)

@@ -47,7 +47,8 @@ SMOKE_PARAMETERS: dict[str, dict[str, object]] = {
 SMOKE_TIMEOUT = 600  # per cell [s]
 #: what a smoke run must show beyond one figure and the headline: (figures at least, texts in the outputs)
 SMOKE_EXPECTS: dict[str, tuple[int, tuple[str, ...]]] = {
-    "04_parametric_rolling_table2.ipynb": (6, ("MAE", "LOO", "against the compared branches")),  # Figs. 3-5, rungs, both branches
+    "04_parametric_rolling_table2.ipynb": (7, ("MAE", "LOO", "against the compared branches", "held-out MAE",
+                                              "the paper's question on the")),  # Figs. 3-5, rungs, branches, 8c
     "05_damping_contribution.ipynb": (5, ()),                     # maps, difference, speed maps, polar
     "07_hull_diagnosis.ipynb": (4, ("answer", "Table 2 (measured amplitudes)", "false positives")),
 }

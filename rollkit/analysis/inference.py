@@ -33,7 +33,7 @@ import numpy as np
 import xarray as xr
 
 __all__ = ["FULL", "PHYSICAL", "PHYSICAL_RANGES", "branch_prediction", "in_physical_ranges", "leave_one_out",
-           "predict_table"]
+           "predict_folds", "predict_table", "synthetic_decay_coefficients"]
 
 #: The ranges an inferred C11 must respect to be a ship one could build (data/README.md says where
 #: each stands): dry roll radius over the beam — the 2008 IS Code's weather-criterion C gives the
@@ -81,8 +81,9 @@ def leave_one_out(ship_path: str | Path, table: xr.Dataset, *, candidates: Seque
         The diagnosis's damping (amplitudes alone do not measure it); ``coefficients`` takes
         ``coefficients`` (``nu, alpha, beta[, omega]``, as a damping file).
     predict_damping : sequence of {"ikeda", "blended", "decay", "coefficients"}
-        The dampings each held-out test is simulated with on the fold's ship (``decay`` and
-        ``coefficients`` take ``predict_coefficients``).
+        The dampings each held-out test is simulated with on the fold's ship (``coefficients``
+        takes ``predict_coefficients``; so does ``decay`` when they are given, else
+        :func:`synthetic_decay_coefficients` of the fold's ship: decays at its own period).
     duration_s : float
         Simulated length of every run [s].
     model : rollkit.analysis.hull_diagnosis.HullModel, optional
@@ -146,6 +147,8 @@ def leave_one_out(ship_path: str | Path, table: xr.Dataset, *, candidates: Seque
                 j = tests.index(fold)
                 for kind in predict_damping:
                     coef = predict_coefficients if kind in ("decay", "coefficients") else None
+                    if kind == "decay" and coef is None:
+                        coef = synthetic_decay_coefficients(fold_ship, rad)
                     row["pred"][kind] = branch_prediction(fold_ship, waves[j], float(measured[j]), roll_damping=kind,
                                                           coefficients=coef, radiation_model=rad,
                                                           duration_s=duration_s, capsize_angle_rad=model.capsize)
@@ -194,6 +197,27 @@ def in_physical_ranges(ship_path: str | Path, base_ship_path: str | Path) -> dic
     return {k: (v, PHYSICAL_RANGES[k][0] - 1e-9 <= v <= PHYSICAL_RANGES[k][1] + 1e-9) for k, v in out.items()}
 
 
+def synthetic_decay_coefficients(ship, radiation_model, *, seed: int = 2024) -> dict[str, float]:
+    """Decay-damping coefficients of a ship from synthetic decays at its own calm roll period.
+
+    The committed decay records (``data/c11/decay``, SYNTHETIC) are at T44 = 22.78 s, the
+    committed ship's period; a ship inferred with another k_xx rolls with another period, so its
+    decays are regenerated there — :func:`rollkit.lab.decay.c11_decay_cases` at the gz rung's
+    calm period of that ship, the same damping curve ``ν_e(A)`` (Fig. 2's span kept), the 0 kn
+    set — and fitted as notebook 01 fits the committed ones (:func:`rollkit.analysis.decay.fit_decay`,
+    linear + quadratic + cubic). Returns the ``coefficients`` of the ``decay`` damping
+    (:func:`rollkit.analysis.table2.decay_coefficients`).
+    """
+    from rollkit.analysis.decay import fit_decay
+    from rollkit.analysis.table2 import decay_coefficients
+    from rollkit.dynamics.hull import GZSimulator
+    from rollkit.lab.decay import c11_decay_cases
+
+    omega = GZSimulator(ship, radiation_model=radiation_model).roll_frequency(None)
+    case = c11_decay_cases(seed, period_s=2.0 * math.pi / omega)[0.0]
+    return decay_coefficients(fit_decay(case.records(), ode=False))
+
+
 def _table_runs(table: xr.Dataset) -> tuple[list[str], list, np.ndarray, np.ndarray]:
     """An amplitude table's test names, regular waves, measured amplitudes [rad] and uncertainties [rad]."""
     from rollkit.dynamics.hull import RegularWave
@@ -220,14 +244,15 @@ def branch_prediction(ship, wave, measured_rad: float, *, roll_damping: str = "i
     -------
     dict
         ``small``, ``large`` [rad] (the two starts' amplitudes), ``branch`` (``small``/``large``/
-        ``both``), ``predicted`` [rad], ``error`` [rad] and ``rolls`` (the compared branch
-        sustains parametric roll).
+        ``both``), ``predicted`` [rad], ``error`` [rad], ``rolls`` (the compared branch
+        sustains parametric roll) and ``onset_small_s``, ``onset_large_s`` (the onset of each
+        start's roll [s], NaN where none is found).
     """
     from rollkit.analysis.branches import LARGE_ROLL0_RAD, SMALL_ROLL0_RAD, compare_with_branches
     from rollkit.core.signals import steady_state
     from rollkit.dynamics.ladder import simulate_ship
 
-    runs = []
+    runs, onsets = [], []
     for x0 in (SMALL_ROLL0_RAD, LARGE_ROLL0_RAD):
         ds = simulate_ship(ship, rung="gz", roll_damping=roll_damping, coefficients=coefficients, wave=wave,
                            duration_s=duration_s, roll0_rad=x0, radiation_model=radiation_model,
@@ -236,12 +261,14 @@ def branch_prediction(ship, wave, measured_rad: float, *, roll_damping: str = "i
         a = float(ds["steady_amplitude"].values.ravel()[0])
         if not math.isfinite(a) and not cap:
             a = float(steady_state(ds["time"].values, ds["roll"].values[0], wave.encounter_frequency(0.0)).amplitude)
+        onsets.append(float(ds["onset_time"].values.ravel()[0]))
         runs.append({"amplitude": np.array([a]), "settled": np.array([bool(ds["settled"].values.ravel()[0])]),
                      "onset_found": np.array([bool(ds["onset_found"].values.ravel()[0])]),
                      "capsized": np.array([cap])})
     cmp = compare_with_branches(runs[0], runs[1], np.array([measured_rad]), capsize_angle_rad=capsize_angle_rad)
     branch = str(cmp["compared_branch"][0])
     return {"small": float(runs[0]["amplitude"][0]), "large": float(runs[1]["amplitude"][0]), "branch": branch,
+            "onset_small_s": onsets[0], "onset_large_s": onsets[1],
             "predicted": float(cmp["branch_amplitude"][0]), "error": float(cmp["branch_error"][0]),
             "rolls": bool(cmp["sustained_large" if branch == "large" else "sustained_small"][0])}
 
@@ -264,7 +291,7 @@ def predict_table(ship_path: str | Path, table: xr.Dataset, *, dampings: Sequenc
     ship = load_ship(ship_path)
     rad = radiation_model if radiation_model is not None else RadiationModel.from_ship(ship, 0.0)
     tests, waves, measured, _sigma = _table_runs(table)
-    keys = ("small", "large", "predicted", "error", "rolls", "branch")
+    keys = ("small", "large", "predicted", "error", "rolls", "branch", "onset_small_s")
     got = {k: np.empty((len(tests), len(dampings)), dtype=object) for k in keys}
     for i, (w, m) in enumerate(zip(waves, measured)):
         for d, kind in enumerate(dampings):
@@ -283,13 +310,67 @@ def predict_table(ship_path: str | Path, table: xr.Dataset, *, dampings: Sequenc
          "error": (dims, got["error"].astype(float), {"long_name": "simulated minus measured", "units": "rad"}),
          "rolls": (dims, got["rolls"].astype(bool), {"long_name": "the compared branch sustains parametric roll",
                                                      "units": "1"}),
-         "compared_branch": (dims, got["branch"], {"long_name": "small, large or both", "units": "1"})},
+         "compared_branch": (dims, got["branch"], {"long_name": "small, large or both", "units": "1"}),
+         "onset_small": (dims, got["onset_small_s"].astype(float),
+                         {"long_name": "onset of parametric roll from 2 deg (NaN: none)", "units": "s"})},
         coords={"test": tests, "damping": list(dampings)}, attrs={"ship": str(ship_path)})
     for d, kind in enumerate(dampings):
         e = ds["error"].values[:, d]
         ds.attrs[f"mae_{kind}_deg"] = float(np.degrees(np.mean(np.abs(e))))
         ds.attrs[f"mean_error_{kind}_deg"] = float(np.degrees(np.mean(e)))
     return ds
+
+
+def predict_folds(loo: xr.Dataset, ship_path: str | Path, table: xr.Dataset, dampings: Sequence[str], *,
+                  coefficients: dict | None = None, duration_s: float = 1200.0, radiation_model=None) -> xr.Dataset:
+    """Held-out predictions of stored folds with more dampings (the folds' extensions are not refitted).
+
+    Each fold's ship is written again from its stored cause and parameters
+    (:func:`rollkit.analysis.extended_ship.write_extended_ship`) and its held-out test simulated
+    with every damping in ``dampings`` (``decay`` without ``coefficients``: decays at the fold
+    ship's own period, :func:`synthetic_decay_coefficients`). Returns ``loo`` with those dampings
+    added (or replaced) along ``damping``.
+    """
+    from rollkit.analysis.extended_ship import write_extended_ship
+    from rollkit.hydrodynamics.retardation import RadiationModel
+    from rollkit.ship import load_ship
+
+    ship_path = Path(ship_path)
+    base = load_ship(ship_path)
+    rad = radiation_model if radiation_model is not None else RadiationModel.from_ship(base, 0.0)
+    tests, waves, measured, _sigma = _table_runs(table)
+    names = [str(v)[len("param_"):] for v in loo.data_vars if str(v).startswith("param_")]
+    new = {k: np.full((loo.sizes["fold"], len(dampings)), np.nan if k not in ("rolls", "compared_branch") else
+                      (False if k == "rolls" else ""), dtype=float if k not in ("rolls", "compared_branch") else
+                      (bool if k == "rolls" else object))
+           for k in ("small", "large", "predicted", "error", "rolls", "compared_branch")}
+    with tempfile.TemporaryDirectory() as tmp:
+        for i, fold in enumerate(str(f) for f in loo["fold"].values):
+            if fold == "all":
+                continue
+            cause = str(loo["cause"].values[i])
+            params = {n: float(loo[f"param_{n}"].values[i]) for n in names
+                      if math.isfinite(float(loo[f"param_{n}"].values[i]))}
+            ship = base
+            if cause != "none" and params:
+                ship = load_ship(write_extended_ship(ship_path, cause, params, Path(tmp) / f"fold_{fold}.json").path)
+            j = tests.index(fold)
+            for d, kind in enumerate(dampings):
+                coef = coefficients if kind in ("decay", "coefficients") else None
+                if kind == "decay" and coef is None:
+                    coef = synthetic_decay_coefficients(ship, rad)
+                p = branch_prediction(ship, waves[j], float(measured[j]), roll_damping=kind, coefficients=coef,
+                                      radiation_model=rad, duration_s=duration_s)
+                for k in new:
+                    new[k][i, d] = p["branch" if k == "compared_branch" else k]
+    add = xr.Dataset({k: (("fold", "damping"), v, dict(loo[k].attrs)) for k, v in new.items()},
+                     coords={"fold": loo["fold"].values, "damping": list(dampings)})
+    keep = [str(d) for d in loo["damping"].values if str(d) not in dampings]
+    if keep:
+        add = xr.concat([loo[list(new)].sel(damping=keep), add], dim="damping")
+    out = loo.drop_vars(list(new) + ["damping"]).assign({k: add[k] for k in new})
+    out.attrs = dict(loo.attrs)
+    return out
 
 
 def _dataset(rows: list[dict], tests: list[str], measured: np.ndarray, dampings: list[str],

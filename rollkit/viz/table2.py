@@ -570,6 +570,11 @@ def _param_text(ds: xr.Dataset, i: int) -> str:
     return ", ".join(parts) or "—"
 
 
+def _amp_or_capsized(a: float) -> str:
+    """An amplitude [rad] in degrees; NaN is a capsized run (branch_prediction's only NaN)."""
+    return "capsized" if not math.isfinite(a) else f"{math.degrees(a):.1f}"
+
+
 def inference_table(loo: xr.Dataset, damping: str = "ikeda", caption: str = "") -> Table:
     """Per held-out test: the fold's extension, both branches, the compared one, the error; MAE last.
 
@@ -595,8 +600,8 @@ def inference_table(loo: xr.Dataset, damping: str = "ikeda", caption: str = "") 
                      "cause": str(d["cause"].values[i]) + ("" if bool(d["named"].values[i]) else " (not named)"),
                      "params": _param_text(loo, i),
                      "meas": f"{math.degrees(float(d['measured'].values[i])):.1f}",
-                     "small": f"{math.degrees(float(d['small'].values[i])):.1f}",
-                     "large": f"{math.degrees(float(d['large'].values[i])):.1f}",
+                     "small": _amp_or_capsized(float(d["small"].values[i])),
+                     "large": _amp_or_capsized(float(d["large"].values[i])),
                      "branch": str(d["compared_branch"].values[i]),
                      "e": f"{math.degrees(float(d['error'].values[i])):+.1f}",
                      "rolls": "yes" if bool(d["rolls"].values[i]) else "no"})
