@@ -337,22 +337,51 @@ def _integrate(sec: _Sections, ints: dict[str, np.ndarray], w_st: np.ndarray, co
     A = ints["area"]
     b = ints["b"]
     m_v = ints["m_eta"] + w_st * A  # ∫ v dA
-    V = A @ W
+    out = _centres(A @ W, (A * X) @ W, ints["m_xi"] @ W, m_v @ W, b @ W, (b * X) @ W,
+                   (b * X * X) @ W, ints["b1"] @ W, ints["b2"] @ W, cos, sin, x_ref)
+    out.update(waterplane_beam=b.max(axis=-1), section_area=A, section_beam=b)
+    return out
+
+
+def _centres(V: np.ndarray, moment_x: np.ndarray, m_xi: np.ndarray, m_v: np.ndarray, awp: np.ndarray,
+             bx: np.ndarray, bxx: np.ndarray, b1: np.ndarray, b2: np.ndarray, cos: np.ndarray,
+             sin: np.ndarray, x_ref: float) -> dict[str, np.ndarray]:
+    """Centres and waterplane from the integrals along x (all broadcast together).
+
+    Parameters
+    ----------
+    V, moment_x : numpy.ndarray
+        Volume [m³] and ``∫ (x - x_ref) A dx`` [m⁴].
+    m_xi, m_v : numpy.ndarray
+        ``∫∫ ξ dA dx``, ``∫∫ v dA dx`` [m⁴].
+    awp, bx, bxx : numpy.ndarray
+        ``∫ b dx`` [m²], ``∫ b (x - x_ref) dx`` [m³], ``∫ b (x - x_ref)² dx`` [m⁴].
+    b1, b2 : numpy.ndarray
+        ``∫∫ ξ dξ dx`` [m³], ``∫∫ ξ² dξ dx`` [m⁴] over the waterplane.
+    cos, sin : numpy.ndarray
+        Cosine and sine of the heel.
+    x_ref : float
+        Reference position of the levers [m].
+
+    Returns
+    -------
+    dict
+        ``volume``, ``moment_x``, ``lcb``, ``xi_b``, ``v_b``, ``tcb``, ``kb``,
+        ``waterplane_area``, ``awp_x``, ``awp_xx``, ``lcf``, ``xi_f``, ``bm``, ``bm_l``
+        (NaN where the volume or the waterplane vanishes).
+    """
     with np.errstate(invalid="ignore", divide="ignore"):
         inv_v = np.where(V > 0, 1.0 / np.where(V > 0, V, 1.0), np.nan)
-        xi_b = (ints["m_xi"] @ W) * inv_v
-        v_b = (m_v @ W) * inv_v
-        awp = b @ W
-        bx = (b * X) @ W
-        bxx = (b * X * X) @ W
+        xi_b = m_xi * inv_v
+        v_b = m_v * inv_v
         inv_a = np.where(awp > 0, 1.0 / np.where(awp > 0, awp, 1.0), np.nan)
-        xi_f = (ints["b1"] @ W) * inv_a
-        i_t = (ints["b2"] @ W) - awp * np.nan_to_num(xi_f) ** 2
+        xi_f = b1 * inv_a
+        i_t = b2 - awp * np.nan_to_num(xi_f) ** 2
         i_l = bxx - bx * np.nan_to_num(bx * inv_a)
-        out = {
+        return {
             "volume": V,
-            "moment_x": (A * X) @ W,
-            "lcb": ((A * X) @ W) * inv_v + x_ref,
+            "moment_x": moment_x,
+            "lcb": moment_x * inv_v + x_ref,
             "xi_b": xi_b,
             "v_b": v_b,
             "tcb": cos * xi_b + sin * v_b,
@@ -364,11 +393,7 @@ def _integrate(sec: _Sections, ints: dict[str, np.ndarray], w_st: np.ndarray, co
             "xi_f": xi_f,
             "bm": i_t * inv_v,
             "bm_l": i_l * inv_v,
-            "waterplane_beam": b.max(axis=-1),
-            "section_area": A,
-            "section_beam": b,
         }
-    return out
 
 
 def _wave(wave_height_m: float, wave_length_m: float | None) -> tuple[float, float]:
@@ -485,16 +510,86 @@ def _balance(sec: _Sections, heel: np.ndarray, zeta: np.ndarray, volume: float, 
         w0[active] += scale * dw
         tau[active] += scale * dt
     if active.size:
-        j = int(np.argmax(np.abs(f1) / volume + np.abs(f2) / (volume * lpp)))
-        k = int(active[j])
-        raise EquilibriumError(
-            f"no floating equilibrium found at heel {np.degrees(heel[hi[k]]):.2f} deg, crest_x "
-            f"{crest[ci[k]]:g} m after {max_iter} Newton iterations: volume off by "
-            f"{float(f1[j]):.3g} m^3 of {volume:.6g} m^3, LCB off by "
-            f"{float(f2[j]) / volume:.3g} m (LCG {lcg:g} m; trim ran to {-tau[k] * lpp:.3g} m); "
-            f"{active.size} of {nc * nh} conditions failed"
-        )
+        raise _no_equilibrium(heel, crest, active, hi, ci, f1, f2, tau, volume, lcg, lpp, max_iter)
     return w0.reshape(nc, nh), tau.reshape(nc, nh), its.reshape(nc, nh)
+
+
+def _no_equilibrium(heel: np.ndarray, crest: np.ndarray, failed: np.ndarray, hi: np.ndarray,
+                    ci: np.ndarray, f1: np.ndarray, f2: np.ndarray, tau: np.ndarray, volume: float,
+                    lcg: float, lpp: float, max_iter: int) -> EquilibriumError:
+    """The error naming the worst of the ``failed`` flat (crest, heel) members.
+
+    ``f1, f2`` are the failed members' last residuals (volume [m³], moment [m⁴]); ``hi, ci``
+    the heel and crest index and ``tau`` the slope of every flat member.
+    """
+    j = int(np.argmax(np.abs(f1) / volume + np.abs(f2) / (volume * lpp)))
+    k = int(failed[j])
+    return EquilibriumError(
+        f"no floating equilibrium found at heel {np.degrees(heel[hi[k]]):.2f} deg, crest_x "
+        f"{crest[ci[k]]:g} m after {max_iter} Newton iterations: volume off by "
+        f"{float(f1[j]):.3g} m^3 of {volume:.6g} m^3, LCB off by "
+        f"{float(f2[j]) / volume:.3g} m (LCG {lcg:g} m; trim ran to {-tau[k] * lpp:.3g} m); "
+        f"{failed.size} of {hi.size} conditions failed"
+    )
+
+
+def _balance_fast(sec: _Sections, heel: np.ndarray, zeta: np.ndarray, volume: float, lcg: float,
+                  w_init: np.ndarray, tau_init: np.ndarray, x_ref: float, lpp: float, tol: float,
+                  max_iter: int, crest: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray,
+                                                           dict[str, np.ndarray]]:
+    """:func:`_balance` and :func:`_fixed` in one, on the fast path (:mod:`._gz_batch`).
+
+    The table is built by edge spans; with numba the Newton iteration runs member by member,
+    compiled, and returns the integrals at the equilibrium; without it the reference NumPy
+    iteration (:func:`_balance`, :func:`_fixed`) runs on that table.
+
+    Returns
+    -------
+    w0, tau, iterations : numpy.ndarray
+        ``(n_crest, n_heel)`` as :func:`_balance`.
+    props : dict
+        The properties of :func:`_centres` at the equilibrium, ``(n_crest, n_heel)``.
+
+    Raises
+    ------
+    EquilibriumError
+        As :func:`_balance`.
+    """
+    from rollkit.hydrostatics import _gz_batch
+
+    lo, coef = _gz_batch.tabulate(sec.y, sec.z, heel)
+    c, s = np.cos(heel)[None, :], np.sin(heel)[None, :]
+    if not _gz_batch.available():
+        S, K = lo.shape[1], lo.shape[2]
+        span = float(np.ptp(lo)) + 1.0
+        offsets = np.arange(heel.size * S, dtype=float).reshape(heel.size, S, 1) * (4.0 * span)
+        tab = _Table(keys=(lo - lo.min() + offsets).ravel(), lo=lo, coef=coef.reshape(-1, 12),
+                     n_st=S, n_int=K, span=span)
+        w0, tau, its = _balance(sec, heel, zeta, volume, lcg, w_init, tau_init, x_ref, lpp, tol,
+                                max_iter, crest, tab)
+        props, _, _ = _fixed(sec, heel, zeta, w0, tau, x_ref, tab)
+        return w0, tau, its, props
+    nh = heel.size
+    depth = sec.z_max - sec.z_min
+    half = 0.5 * max(abs(sec.x[0] - x_ref), abs(sec.x[-1] - x_ref))
+    w0, tau, its, f, sums, n_failed = _gz_batch.solve(
+        lo, coef, sec.x - x_ref, sec.weights, zeta, np.broadcast_to(w_init, (nh,)),
+        np.broadcast_to(tau_init, (nh,)), volume, volume * (lcg - x_ref), tol, lpp, depth, half, max_iter)
+    if n_failed:
+        failed = np.flatnonzero(its.ravel() == max_iter)
+        flat_f = f.reshape(-1, 2)
+        hi = np.tile(np.arange(nh), zeta.shape[0])
+        ci = np.repeat(np.arange(zeta.shape[0]), nh)
+        failed = failed[[not _converged(flat_f[k], volume, lpp, tol) for k in failed]]
+        raise _no_equilibrium(heel, crest, failed, hi, ci, flat_f[failed, 0], flat_f[failed, 1],
+                              tau.ravel(), volume, lcg, lpp, max_iter)
+    props = _centres(*np.moveaxis(sums, -1, 0), c, s, x_ref)
+    return w0, tau, its, props
+
+
+def _converged(f: np.ndarray, volume: float, lpp: float, tol: float) -> bool:
+    """The balance test of :func:`_balance` on one member's residuals ``f = (volume, moment)``."""
+    return bool(abs(f[0]) <= tol * volume and abs(f[1]) <= tol * volume * lpp)
 
 
 # ---------------------------------------------------------------------- loading conditions
@@ -646,7 +741,7 @@ def gz_in_waves(
     displacement_m3: float | None = None, mass_kg: float | None = None, draft_m: float | None = None,
     trim_m: float | None = None, lcg_m: float | None = None, lpp_m: float | None = None,
     rho: float | None = None, smith: bool | float = False, quadrature: str = "simpson",
-    tol: float = 1e-10, max_iter: int = 60,
+    tol: float = 1e-10, max_iter: int = 60, method: str = "fast",
 ) -> xr.Dataset:
     """GZ and GM in a regular longitudinal wave, after the free sinkage-and-trim balance.
 
@@ -695,6 +790,10 @@ def gz_in_waves(
         Relative tolerance of the balance (volume and LCB lever).
     max_iter : int, optional
         Newton iterations allowed.
+    method : {'fast', 'reference'}, optional
+        ``'fast'`` (default): the table built by edge spans and, with numba, the balance of
+        each member compiled (:mod:`rollkit.hydrostatics._gz_batch`); ``'reference'``: the
+        vectorised NumPy table and Newton iteration. The two agree to rounding.
 
     Returns
     -------
@@ -713,6 +812,8 @@ def gz_in_waves(
     ValueError
         Bad arguments (named).
     """
+    if method not in ("fast", "reference"):
+        raise ValueError(f"method must be 'fast' or 'reference', got {plain(method)}")
     load = _loading(hull, displacement_m3=displacement_m3, mass_kg=mass_kg, draft_m=draft_m,
                     trim_m=trim_m, kg_m=kg_m, lcg_m=lcg_m, lpp_m=lpp_m, rho=rho,
                     quadrature=quadrature, tol=tol, max_iter=max_iter)
@@ -727,10 +828,15 @@ def gz_in_waves(
     sec = load.sec
     zeta = kappa * amp * np.cos(k * (sec.x[None, :] - crest[:, None]))
     c = np.cos(heel)
-    tab = _engine(sec, heel, 5 * crest.size)  # ~4 Newton steps and the final evaluation
-    w0, tau, its = _balance(sec, heel, zeta, load.volume, load.lcg, load.draft0 * c, load.tau0 * c,
-                            load.x_ref, load.lpp, tol, max_iter, crest, tab)
-    props, c, s = _fixed(sec, heel, zeta, w0, tau, load.x_ref, tab)
+    if method == "fast":
+        w0, tau, its, props = _balance_fast(sec, heel, zeta, load.volume, load.lcg, load.draft0 * c,
+                                            load.tau0 * c, load.x_ref, load.lpp, tol, max_iter, crest)
+        s = np.sin(heel)
+    else:
+        tab = _engine(sec, heel, 5 * crest.size)  # ~4 Newton steps and the final evaluation
+        w0, tau, its = _balance(sec, heel, zeta, load.volume, load.lcg, load.draft0 * c, load.tau0 * c,
+                                load.x_ref, load.lpp, tol, max_iter, crest, tab)
+        props, c, s = _fixed(sec, heel, zeta, w0, tau, load.x_ref, tab)
     gz = -load.kg * s[None, :] - props["xi_b"]
     gm = props["bm"] - (load.kg * c[None, :] - props["v_b"])
     w_g = w0 + tau * (load.lcg - load.x_ref)
