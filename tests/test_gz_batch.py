@@ -109,8 +109,11 @@ def test_tables_equal_reference_table(c11):
         np.testing.assert_allclose(coef / scale, want / scale, rtol=0, atol=1e-14)
 
 
-def test_plain_python_kernels_equal_reference(c11):
+def test_plain_python_kernels_equal_reference(c11, monkeypatch):
     """The kernels' source (as numba compiles it) run as plain Python on a small batch."""
+    monkeypatch.setattr(_gz_batch, "_tab_heel", _gz_batch._tab_heel_py)
+    monkeypatch.setattr(_gz_batch, "_find", _gz_batch._find.py_func if hasattr(_gz_batch._find, "py_func")
+                        else _gz_batch._find)
     sec = hs._sections(c11.hull)
     heel = np.radians([0.0, 20.0, 45.0])
     lo = np.empty((heel.size,) + sec.y.shape)
@@ -132,9 +135,9 @@ def test_plain_python_kernels_equal_reference(c11):
     c = np.cos(heel)
     depth = sec.z_max - sec.z_min
     half = 0.5 * max(abs(sec.x[0] - load.x_ref), abs(sec.x[-1] - load.x_ref))
-    failed = _gz_batch._solve_py(lo, coef, sec.x - load.x_ref, sec.weights, zeta, load.draft0 * c, load.tau0 * c,
-                                 load.volume, load.volume * (load.lcg - load.x_ref), 1e-10, load.lpp, depth, half,
-                                 60, w0, tau, its, f, sums)
+    failed = _gz_batch._solve_py(sec.y, sec.z, c, np.sin(heel), sec.x - load.x_ref, sec.weights, zeta,
+                                 load.draft0 * c, load.tau0 * c, load.volume, load.volume * (load.lcg - load.x_ref),
+                                 1e-10, load.lpp, depth, half, 60, w0, tau, its, f, sums)
     assert failed == 0
     np.testing.assert_array_equal(its, ds["iterations"].values)
     np.testing.assert_allclose(w0, ds["water_level"].values, rtol=RTOL, atol=ATOL)

@@ -8,16 +8,20 @@ coefficients. Here the same table and the same Newton iteration are computed wit
 
 * **Tabulation by edge spans.** Edge ``e`` of a heeled section (heights ``v_min <= v_max``) is
   cut by the waterline on exactly the intervals ``k`` of the sorted vertex heights ``lo`` with
-  ``v_min <= lo_k`` and ``v_max >= lo_{k+1}``: a contiguous run ``k_left(v_min) <= k <
-  k_right(v_max) - 1`` (left and right sorted searches). Each edge adds its crossing's power
-  sums to the intervals of its run only — ``O(M)`` intervals times the (few) edges crossing
-  each, instead of ``O(M²)``. The coefficients are the reference table's (same formulas, the
-  sums in another order).
+  ``v_min <= lo_k`` and ``v_max >= lo_{k+1}``: a contiguous run from the first place of
+  ``v_min``'s height in ``lo`` to (excluding) the last place of ``v_max``'s — exact searches,
+  ties included, read off the sort's permutation. Each edge adds its crossing's power sums to
+  the intervals of its run only: ``O(M)`` intervals times the (few) edges crossing each,
+  instead of ``O(M²)``. The coefficients are the reference table's (same formulas, the sums
+  in another order). The compiled form sorts each station's vertices by insertion from the
+  previous heel's order (a few moves between neighbouring heels).
 * **Newton per condition.** Each (crest, heel) member's iteration depends on itself only, so it
   is run to convergence member by member with the reference's steps (exact 2 x 2 Jacobian from
-  the waterline breadth, the dry and flat fall-backs, steps limited to half the hull depth);
-  the water level at each station is located by a bisection in that station's 2M-entry row.
-  At convergence one more pass gathers the nine integrals the stability needs.
+  the waterline breadth, the dry and flat fall-backs, steps limited to half the hull depth)
+  (so, but for rounding at the tolerance, the same iterations). Heel by heel: the heel's table (a few hundred kB,
+  it stays in cache), then every crest position's balance on it; the water level's interval
+  at each station is found by walking from the previous evaluation's. At convergence one
+  more pass gathers the nine integrals the stability needs.
 
 With numba (``ROLLKIT_NO_NUMBA`` unset) both loops run compiled (:func:`tabulate`,
 :func:`solve`). Without it the tabulation by edge spans runs vectorised in NumPy
@@ -39,111 +43,145 @@ SUMS = ("volume", "moment_x", "m_xi", "m_v", "awp", "awp_x", "awp_xx", "b1", "b2
 
 
 # ---------------------------------------------------------------------- kernels (plain Python source)
-def _bisect_left(a: np.ndarray, x: float) -> int:  # pragma: no cover - compiled
-    """First index ``i`` with ``a[i] >= x`` in the sorted 1-D ``a``."""
-    lo, hi = 0, a.shape[0]
-    while lo < hi:
-        mid = (lo + hi) // 2
-        if a[mid] < x:
-            lo = mid + 1
-        else:
-            hi = mid
-    return lo
+def _find(row: np.ndarray, w: float, j: int) -> int:  # pragma: no cover - compiled
+    """Last index ``i`` with ``row[i] <= w`` in the sorted 1-D ``row`` (-1 if none), walking from ``j``.
+
+    Equal to ``searchsorted(row, w, 'right') - 1`` for any start ``j`` in ``[-1, len(row))``;
+    a start near the answer (the previous evaluation's) makes it a step or two.
+    """
+    n = row.shape[0]
+    while j + 1 < n and row[j + 1] <= w:
+        j += 1
+    while j >= 0 and row[j] > w:
+        j -= 1
+    return j
 
 
-def _bisect_right(a: np.ndarray, x: float) -> int:  # pragma: no cover - compiled
-    """First index ``i`` with ``a[i] > x`` in the sorted 1-D ``a``."""
-    lo, hi = 0, a.shape[0]
-    while lo < hi:
-        mid = (lo + hi) // 2
-        if x < a[mid]:
-            hi = mid
-        else:
-            lo = mid + 1
-    return lo
+def _tab_heel_py(y: np.ndarray, z: np.ndarray, c: float, s: float, perm: np.ndarray, lo: np.ndarray,
+                 coef: np.ndarray, xi0: np.ndarray, v0: np.ndarray, pos: np.ndarray, first: np.ndarray,
+                 last: np.ndarray) -> None:  # pragma: no cover - compiled
+    """Table of one heel: ``lo (S, M)``, ``coef (S, M, 12)`` for full polygons ``y, z (S, M)``.
+
+    ``perm (S, M)`` holds each station's vertex order by height: read as the starting guess
+    (an insertion sort from it is a few moves for a neighbouring heel) and left sorted for
+    this heel. ``xi0, v0, pos, first, last (M,)`` are work space.
+    """
+    S, M = y.shape
+    for st in range(S):
+        for e in range(M):
+            xi0[e] = c * y[st, e] - s * z[st, e]
+            v0[e] = s * y[st, e] + c * z[st, e]
+        p = perm[st]
+        for i in range(1, M):                      # insertion sort of the vertex order
+            q = p[i]
+            vq = v0[q]
+            k = i - 1
+            while k >= 0 and v0[p[k]] > vq:
+                p[k + 1] = p[k]
+                k -= 1
+            p[k + 1] = q
+        lo_s = lo[st]
+        for k in range(M):
+            lo_s[k] = v0[p[k]]
+            pos[p[k]] = k
+        # first and last place of each run of equal heights: exact sorted searches for the
+        # heights of the vertices themselves (left search = first, right search - 1 = last)
+        first[0] = 0
+        for k in range(1, M):
+            first[k] = first[k - 1] if lo_s[k] == lo_s[k - 1] else k
+        last[M - 1] = M - 1
+        for k in range(M - 2, -1, -1):
+            last[k] = last[k + 1] if lo_s[k] == lo_s[k + 1] else k
+        cf = coef[st]
+        cf[:, :] = 0.0
+        for e in range(M):
+            e1 = e + 1 if e + 1 < M else 0
+            dv = v0[e1] - v0[e]
+            if dv == 0.0:
+                continue
+            r_e = (xi0[e1] - xi0[e]) / dv
+            if dv > 0.0:
+                sg, k0, k1 = 1.0, first[pos[e]], last[pos[e1]]
+            else:
+                sg, k0, k1 = -1.0, first[pos[e1]], last[pos[e]]
+            rr = r_e * r_e
+            rrr = rr * r_e
+            for k in range(k0, k1):
+                alpha = xi0[e] + (lo_s[k] - v0[e]) * r_e
+                ma = sg * alpha
+                ma2 = ma * alpha
+                cf[k, 0] += ma
+                cf[k, 1] += sg * r_e
+                cf[k, 2] += ma2
+                cf[k, 3] += ma * r_e
+                cf[k, 4] += sg * rr
+                cf[k, 5] += ma2 * alpha
+                cf[k, 6] += ma2 * r_e
+                cf[k, 7] += ma * rr
+                cf[k, 8] += sg * rrr
+        a_cum = 0.0
+        mxi_cum = 0.0
+        mv_cum = 0.0
+        for k in range(M):
+            cf[k, 9] = a_cum
+            cf[k, 10] = mxi_cum
+            cf[k, 11] = mv_cum
+            d = lo_s[k + 1] - lo_s[k] if k + 1 < M else 0.0
+            B0 = cf[k, 0]
+            B1 = cf[k, 1]
+            d2 = d * d
+            d3 = d2 * d
+            dA = B0 * d + B1 * d2 / 2
+            a_cum += dA
+            mxi_cum += 0.5 * (cf[k, 2] * d + cf[k, 3] * d2 + cf[k, 4] * d3 / 3)
+            mv_cum += lo_s[k] * dA + B0 * d2 / 2 + B1 * d3 / 3
 
 
 def _tabulate_py(y: np.ndarray, z: np.ndarray, ch: np.ndarray, sh: np.ndarray, lo_out: np.ndarray,
                  coef_out: np.ndarray) -> None:  # pragma: no cover - compiled
     """Fill ``lo_out (H, S, M)`` and ``coef_out (H, S, M, 12)`` for full polygons ``y, z (S, M)``."""
-    H = ch.shape[0]
     S, M = y.shape
-    xi0 = np.empty(M)
-    v0 = np.empty(M)
-    for h in range(H):
-        c = ch[h]
-        s = sh[h]
-        for st in range(S):
-            for e in range(M):
-                xi0[e] = c * y[st, e] - s * z[st, e]
-                v0[e] = s * y[st, e] + c * z[st, e]
-            lo = np.sort(v0)
-            cf = coef_out[h, st]
-            cf[:, :] = 0.0
-            for e in range(M):
-                e1 = e + 1 if e + 1 < M else 0
-                dv = v0[e1] - v0[e]
-                if dv == 0.0:
-                    continue
-                r_e = (xi0[e1] - xi0[e]) / dv
-                if dv > 0.0:
-                    sg, vmin, vmax = 1.0, v0[e], v0[e1]
-                else:
-                    sg, vmin, vmax = -1.0, v0[e1], v0[e]
-                k1 = _bisect_right(lo, vmax) - 1
-                rr = r_e * r_e
-                rrr = rr * r_e
-                for k in range(_bisect_left(lo, vmin), k1):
-                    alpha = xi0[e] + (lo[k] - v0[e]) * r_e
-                    ma = sg * alpha
-                    ma2 = ma * alpha
-                    cf[k, 0] += ma
-                    cf[k, 1] += sg * r_e
-                    cf[k, 2] += ma2
-                    cf[k, 3] += ma * r_e
-                    cf[k, 4] += sg * rr
-                    cf[k, 5] += ma2 * alpha
-                    cf[k, 6] += ma2 * r_e
-                    cf[k, 7] += ma * rr
-                    cf[k, 8] += sg * rrr
-            a_cum = 0.0
-            mxi_cum = 0.0
-            mv_cum = 0.0
-            for k in range(M):
-                lo_out[h, st, k] = lo[k]
-                cf[k, 9] = a_cum
-                cf[k, 10] = mxi_cum
-                cf[k, 11] = mv_cum
-                d = lo[k + 1] - lo[k] if k + 1 < M else 0.0
-                B0 = cf[k, 0]
-                B1 = cf[k, 1]
-                d2 = d * d
-                d3 = d2 * d
-                dA = B0 * d + B1 * d2 / 2
-                a_cum += dA
-                mxi_cum += 0.5 * (cf[k, 2] * d + cf[k, 3] * d2 + cf[k, 4] * d3 / 3)
-                mv_cum += lo[k] * dA + B0 * d2 / 2 + B1 * d3 / 3
+    perm = np.empty((S, M), dtype=np.int64)
+    for st in range(S):
+        for e in range(M):
+            perm[st, e] = e
+    xi0, v0 = np.empty(M), np.empty(M)
+    pos, first, last = np.empty(M, np.int64), np.empty(M, np.int64), np.empty(M, np.int64)
+    for h in range(ch.shape[0]):
+        _tab_heel(y, z, ch[h], sh[h], perm, lo_out[h], coef_out[h], xi0, v0, pos, first, last)
 
 
-def _solve_py(lo: np.ndarray, coef: np.ndarray, X: np.ndarray, W: np.ndarray, zeta: np.ndarray,
-              w_init: np.ndarray, tau_init: np.ndarray, volume: float, target_m: float, tol: float,
-              lpp: float, depth: float, half: float, max_iter: int, w0_out: np.ndarray,
+def _solve_py(y: np.ndarray, z: np.ndarray, ch: np.ndarray, sh: np.ndarray, X: np.ndarray, W: np.ndarray,
+              zeta: np.ndarray, w_init: np.ndarray, tau_init: np.ndarray, volume: float, target_m: float,
+              tol: float, lpp: float, depth: float, half: float, max_iter: int, w0_out: np.ndarray,
               tau_out: np.ndarray, its_out: np.ndarray, f_out: np.ndarray,
               sums_out: np.ndarray) -> int:  # pragma: no cover - compiled
     """Newton on volume and LCB lever for every (crest, heel); returns the number that failed.
 
-    ``lo (H, S, K)``, ``coef (H, S, K, 12)`` the table, ``X`` station lever ``x - x_ref`` and
-    ``W`` quadrature weights (S,), ``zeta (C, S)`` the wave, ``w_init, tau_init (H,)``. Writes
-    ``w0_out, tau_out, its_out (C, H)``, the last residuals ``f_out (C, H, 2)`` and, for the
-    converged members, ``sums_out (C, H, 9)`` (:data:`SUMS`).
+    Heel by heel: the heel's table (:func:`_tab_heel_py`, kept in cache), then every crest
+    position's balance on it. ``y, z (S, M)`` full polygons, ``ch, sh (H,)`` cosine and sine
+    of the heels, ``X`` station levers ``x - x_ref`` and ``W`` quadrature weights (S,),
+    ``zeta (C, S)`` the wave, ``w_init, tau_init (H,)``. Writes ``w0_out, tau_out, its_out
+    (C, H)``, the last residuals ``f_out (C, H, 2)`` and, for the converged members,
+    ``sums_out (C, H, 9)`` (:data:`SUMS`).
     """
     C = zeta.shape[0]
-    H = lo.shape[0]
-    S = X.shape[0]
+    H = ch.shape[0]
+    S, M = y.shape
     lim = 0.5 * depth
     n_failed = 0
-    for ci in range(C):
-        for h in range(H):
+    perm = np.empty((S, M), dtype=np.int64)
+    for st in range(S):
+        for e in range(M):
+            perm[st, e] = e
+    lo = np.empty((S, M))
+    coef = np.empty((S, M, N_COEF))
+    xi0, v0 = np.empty(M), np.empty(M)
+    pos, first, last = np.empty(M, np.int64), np.empty(M, np.int64), np.empty(M, np.int64)
+    hint = np.zeros(S, dtype=np.int64)               # last interval found at each station
+    for h in range(H):
+        _tab_heel(y, z, ch[h], sh[h], perm, lo, coef, xi0, v0, pos, first, last)
+        for ci in range(C):
             w0 = w_init[h]
             tau = tau_init[h]
             converged = False
@@ -158,11 +196,12 @@ def _solve_py(lo: np.ndarray, coef: np.ndarray, X: np.ndarray, W: np.ndarray, ze
                 j22 = 0.0
                 for s in range(S):
                     w = w0 + tau * X[s] + zeta[ci, s]
-                    row = lo[h, s]
-                    j = _bisect_right(row, w) - 1
+                    row = lo[s]
+                    j = _find(row, w, hint[s])
+                    hint[s] = j
                     if j < 0:
                         continue
-                    cf = coef[h, s, j]
+                    cf = coef[s, j]
                     u = w - row[j]
                     A = cf[9] + cf[0] * u + cf[1] * (u * u) / 2
                     b = cf[0] + cf[1] * u
@@ -208,11 +247,11 @@ def _solve_py(lo: np.ndarray, coef: np.ndarray, X: np.ndarray, W: np.ndarray, ze
             out[:] = 0.0
             for s in range(S):
                 w = w0 + tau * X[s] + zeta[ci, s]
-                row = lo[h, s]
-                j = _bisect_right(row, w) - 1
+                row = lo[s]
+                j = _find(row, w, hint[s])
                 if j < 0:
                     continue
-                cf = coef[h, s, j]
+                cf = coef[s, j]
                 u = w - row[j]
                 u2 = u * u
                 u3 = u2 * u
@@ -239,6 +278,10 @@ def _solve_py(lo: np.ndarray, coef: np.ndarray, X: np.ndarray, W: np.ndarray, ze
     return n_failed
 
 
+# plain-Python names the kernels call (replaced by their compiled forms when numba is in use)
+_tab_heel = _tab_heel_py
+
+
 # ---------------------------------------------------------------------- compilation (optional)
 def _compile():
     if os.environ.get("ROLLKIT_NO_NUMBA", "").strip().lower() in ("1", "true", "yes", "on"):
@@ -249,8 +292,8 @@ def _compile():
         return None, None
     jit = numba.njit(cache=True, nogil=True, error_model="numpy")
     g = globals()
-    g["_bisect_left"] = jit(_bisect_left)
-    g["_bisect_right"] = jit(_bisect_right)
+    g["_find"] = jit(_find)
+    g["_tab_heel"] = jit(_tab_heel_py)
     return jit(_tabulate_py), jit(_solve_py)
 
 
@@ -365,7 +408,7 @@ def tabulate_numpy(y: np.ndarray, z: np.ndarray, heel: np.ndarray) -> tuple[np.n
     return lo, coef.reshape(H, S, M, N_COEF)
 
 
-def solve(lo: np.ndarray, coef: np.ndarray, X: np.ndarray, W: np.ndarray, zeta: np.ndarray,
+def solve(y: np.ndarray, z: np.ndarray, heel: np.ndarray, X: np.ndarray, W: np.ndarray, zeta: np.ndarray,
           w_init: np.ndarray, tau_init: np.ndarray, volume: float, target_m: float, tol: float,
           lpp: float, depth: float, half: float, max_iter: int
           ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
@@ -373,8 +416,10 @@ def solve(lo: np.ndarray, coef: np.ndarray, X: np.ndarray, W: np.ndarray, zeta: 
 
     Parameters
     ----------
-    lo, coef : numpy.ndarray
-        The table of :func:`tabulate` for ``H`` heels.
+    y, z : numpy.ndarray
+        ``(S, M)`` full (mirrored, counter-clockwise) section polygons [m].
+    heel : numpy.ndarray
+        ``(H,)`` heel angles [rad].
     X, W : numpy.ndarray
         ``(S,)`` station levers ``x - x_ref`` [m] and quadrature weights [m].
     zeta : numpy.ndarray
@@ -404,14 +449,15 @@ def solve(lo: np.ndarray, coef: np.ndarray, X: np.ndarray, W: np.ndarray, zeta: 
     """
     if _SOLVE is None:
         raise RuntimeError("_gz_batch: numba is not available (use the NumPy path)")
-    C, H = zeta.shape[0], lo.shape[0]
+    C, H = zeta.shape[0], heel.size
     w0 = np.empty((C, H))
     tau = np.empty((C, H))
     its = np.empty((C, H), dtype=np.int64)
     f = np.empty((C, H, 2))
     sums = np.empty((C, H, len(SUMS)))
     c = np.ascontiguousarray
-    n_failed = _SOLVE(c(lo, float), c(coef, float), c(X, float), c(W, float), c(zeta, float),
+    n_failed = _SOLVE(c(y, float), c(z, float), c(np.cos(heel)), c(np.sin(heel)), c(X, float), c(W, float),
+                      c(zeta, float),
                       c(np.broadcast_to(w_init, (H,)), float), c(np.broadcast_to(tau_init, (H,)), float),
                       float(volume), float(target_m), float(tol), float(lpp), float(depth), float(half),
                       int(max_iter), w0, tau, its, f, sums)

@@ -539,9 +539,10 @@ def _balance_fast(sec: _Sections, heel: np.ndarray, zeta: np.ndarray, volume: fl
                                                            dict[str, np.ndarray]]:
     """:func:`_balance` and :func:`_fixed` in one, on the fast path (:mod:`._gz_batch`).
 
-    The table is built by edge spans; with numba the Newton iteration runs member by member,
-    compiled, and returns the integrals at the equilibrium; without it the reference NumPy
-    iteration (:func:`_balance`, :func:`_fixed`) runs on that table.
+    With numba, heel by heel: the heel's table by edge spans, then the Newton iteration of
+    each crest position on it, compiled, returning the integrals at the equilibrium; without
+    numba the table by edge spans in NumPy and the reference iteration (:func:`_balance`,
+    :func:`_fixed`) on it.
 
     Returns
     -------
@@ -557,9 +558,9 @@ def _balance_fast(sec: _Sections, heel: np.ndarray, zeta: np.ndarray, volume: fl
     """
     from rollkit.hydrostatics import _gz_batch
 
-    lo, coef = _gz_batch.tabulate(sec.y, sec.z, heel)
     c, s = np.cos(heel)[None, :], np.sin(heel)[None, :]
     if not _gz_batch.available():
+        lo, coef = _gz_batch.tabulate_numpy(sec.y, sec.z, heel)
         S, K = lo.shape[1], lo.shape[2]
         span = float(np.ptp(lo)) + 1.0
         offsets = np.arange(heel.size * S, dtype=float).reshape(heel.size, S, 1) * (4.0 * span)
@@ -573,7 +574,7 @@ def _balance_fast(sec: _Sections, heel: np.ndarray, zeta: np.ndarray, volume: fl
     depth = sec.z_max - sec.z_min
     half = 0.5 * max(abs(sec.x[0] - x_ref), abs(sec.x[-1] - x_ref))
     w0, tau, its, f, sums, n_failed = _gz_batch.solve(
-        lo, coef, sec.x - x_ref, sec.weights, zeta, np.broadcast_to(w_init, (nh,)),
+        sec.y, sec.z, heel, sec.x - x_ref, sec.weights, zeta, np.broadcast_to(w_init, (nh,)),
         np.broadcast_to(tau_init, (nh,)), volume, volume * (lcg - x_ref), tol, lpp, depth, half, max_iter)
     if n_failed:
         failed = np.flatnonzero(its.ravel() == max_iter)
