@@ -6,7 +6,8 @@ effect on, 40 crest positions over one wave length x 60 heels 0-60°: one
 table by edge spans and, with numba, the compiled balance) and one with
 ``method="reference"``, alternated, best of five each after a warm-up call of each (numba's
 compilation or cache load and SciPy's import are not counted). ``value`` is the fast call's
-wall time; ``details`` give the reference time, the ratio, the kernels' share, the largest
+wall time; ``details`` give the reference time, the ratio, the fast call's parts (the loading,
+the section tables, the Newton balance and the rest), the calm-water table, the largest
 difference of the two GZ tables and whether numba was in use.
 """
 
@@ -56,9 +57,21 @@ def run() -> dict:
         t_fast.append(_best(lambda: gz_in_waves(ship, **kw), 1))
         t_ref.append(_best(lambda: gz_in_waves(ship, method="reference", **kw), 1))
     wall, wall_ref = min(t_fast), min(t_ref)
-    # the kernels alone: the table and the balance of all 2400 members
-    sec = hs._sections(ship.hull)
-    t_tab = _best(lambda: _gz_batch.tabulate(sec.y, sec.z, heel))
+    # where the fast call's time goes: the loading (calm balance, shared with the reference),
+    # the tables alone (the compiled solve with no crest positions) and the rest
+    load = hs._loading(ship, displacement_m3=None, mass_kg=None, draft_m=None, trim_m=None, kg_m=None,
+                       lcg_m=None, lpp_m=None, rho=None, quadrature="simpson", tol=1e-10, max_iter=60)
+    t_load = _best(lambda: hs._loading(ship, displacement_m3=None, mass_kg=None, draft_m=None, trim_m=None,
+                                       kg_m=None, lcg_m=None, lpp_m=None, rho=None, quadrature="simpson",
+                                       tol=1e-10, max_iter=60))
+    sec = load.sec
+    if _gz_batch.available():
+        c = np.cos(heel)
+        t_tab = _best(lambda: _gz_batch.solve(sec.y, sec.z, heel, sec.x - load.x_ref, sec.weights,
+                                              np.zeros((0, sec.x.size)), load.draft0 * c, load.tau0 * c,
+                                              load.volume, 0.0, 1e-10, load.lpp, 1.0, 1.0, 60))
+    else:
+        t_tab = _best(lambda: _gz_batch.tabulate_numpy(sec.y, sec.z, heel))
     t_calm = _best(lambda: gz_in_waves(ship, heel_rad=heel, crest_x_m=[0.0]))
     gz, gz_ref = fast["gz"].values, ref["gz"].values
     diff = float(np.abs(gz - gz_ref).max())
@@ -68,7 +81,9 @@ def run() -> dict:
     details = (f"C11 {ship.hull.n_stations} stations x {ship.hull.y.shape[1]} points, {N_CREST} crests x "
                f"{N_HEEL} heels, Smith; numba {'on' if _gz_batch.available() else 'off'}; "
                f"reference {wall_ref * 1e3:.1f} ms, fast {wall * 1e3:.1f} ms, ratio {wall_ref / wall:.1f}x; "
-               f"fast table alone {t_tab * 1e3:.1f} ms, calm table (1 crest) {t_calm * 1e3:.1f} ms; "
+               f"of the fast call: loading {t_load * 1e3:.1f} ms, section tables {t_tab * 1e3:.1f} ms, "
+               f"Newton and the rest {(wall - t_load - t_tab) * 1e3:.1f} ms; calm table (1 crest) "
+               f"{t_calm * 1e3:.1f} ms; "
                f"Newton iterations mean {its.mean():.2f}, max {its.max()}; "
                f"max |GZ fast - reference| {diff:.2e} m (relative {rel:.1e} where |GZ| > 1 mm)")
     return {"name": "gz_table", "value": wall, "unit": "s", "target": TARGET,

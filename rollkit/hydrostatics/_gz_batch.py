@@ -25,8 +25,8 @@ coefficients. Here the same table and the same Newton iteration are computed wit
 
 With numba (``ROLLKIT_NO_NUMBA`` unset) both loops run compiled (:func:`tabulate`,
 :func:`solve`). Without it the tabulation by edge spans runs vectorised in NumPy
-(:func:`tabulate_numpy`) and :mod:`rollkit.hydrostatics.static` iterates with its reference
-NumPy Newton on that table. Either way the results equal the reference path's to rounding
+(:func:`tabulate_numpy`; for few crest positions the reference's direct clipping is kept) and
+:mod:`rollkit.hydrostatics.static` iterates with its reference NumPy Newton on that table. Either way the results equal the reference path's to rounding
 (tests/test_gz_batch.py).
 """
 

@@ -311,10 +311,14 @@ class _Direct:
     v: np.ndarray
 
 
+def _direct_pays(sec: _Sections, n_per_heel: int) -> bool:
+    """Whether clipping directly beats the NumPy tabulation for ``n_per_heel`` evaluations per heel."""
+    return sec.y.shape[1] > 6 * max(n_per_heel, 1) + 16
+
+
 def _engine(sec: _Sections, heel: np.ndarray, n_per_heel: int) -> _Table | _Direct:
     """The tabulation costs ~M evaluations per heel; clip directly when fewer are coming."""
-    m = sec.y.shape[1]
-    if m > 6 * max(n_per_heel, 1) + 16:
+    if _direct_pays(sec, n_per_heel):
         c, s = np.cos(heel)[:, None, None], np.sin(heel)[:, None, None]
         return _Direct(xi=c * sec.y - s * sec.z, v=s * sec.y + c * sec.z)
     return _tabulate(sec, heel)
@@ -541,8 +545,9 @@ def _balance_fast(sec: _Sections, heel: np.ndarray, zeta: np.ndarray, volume: fl
 
     With numba, heel by heel: the heel's table by edge spans, then the Newton iteration of
     each crest position on it, compiled, returning the integrals at the equilibrium; without
-    numba the table by edge spans in NumPy and the reference iteration (:func:`_balance`,
-    :func:`_fixed`) on it.
+    numba the table by edge spans in NumPy (or, for few crest positions, the direct clipping
+    the reference uses then) and the reference iteration (:func:`_balance`, :func:`_fixed`)
+    on it.
 
     Returns
     -------
@@ -560,12 +565,15 @@ def _balance_fast(sec: _Sections, heel: np.ndarray, zeta: np.ndarray, volume: fl
 
     c, s = np.cos(heel)[None, :], np.sin(heel)[None, :]
     if not _gz_batch.available():
-        lo, coef = _gz_batch.tabulate_numpy(sec.y, sec.z, heel)
-        S, K = lo.shape[1], lo.shape[2]
-        span = float(np.ptp(lo)) + 1.0
-        offsets = np.arange(heel.size * S, dtype=float).reshape(heel.size, S, 1) * (4.0 * span)
-        tab = _Table(keys=(lo - lo.min() + offsets).ravel(), lo=lo, coef=coef.reshape(-1, 12),
-                     n_st=S, n_int=K, span=span)
+        if _direct_pays(sec, 5 * zeta.shape[0]):   # few crests: direct clipping, as the reference
+            tab = _engine(sec, heel, 5 * zeta.shape[0])
+        else:
+            lo, coef = _gz_batch.tabulate_numpy(sec.y, sec.z, heel)
+            S, K = lo.shape[1], lo.shape[2]
+            span = float(np.ptp(lo)) + 1.0
+            offsets = np.arange(heel.size * S, dtype=float).reshape(heel.size, S, 1) * (4.0 * span)
+            tab = _Table(keys=(lo - lo.min() + offsets).ravel(), lo=lo, coef=coef.reshape(-1, 12),
+                         n_st=S, n_int=K, span=span)
         w0, tau, its = _balance(sec, heel, zeta, volume, lcg, w_init, tau_init, x_ref, lpp, tol,
                                 max_iter, crest, tab)
         props, _, _ = _fixed(sec, heel, zeta, w0, tau, x_ref, tab)
