@@ -277,3 +277,12 @@ def test_cli_names_a_halved_flare_as_flare_not_kg(flare_truth, shared_cache_dir)
     for test in ("310", "313"):
         a = _simulate_written(shared_cache_dir, out_ship, test, branch[test])
         assert a == pytest.approx(truth[test], abs=1.5), (test, a, truth[test])
+
+
+def test_cli_help_lists_every_candidate(shared_cache_dir):
+    from rollkit.analysis.hull_diagnosis import CANDIDATES
+
+    out = _cli(shared_cache_dir, "diagnose", "--help")
+    assert out.returncode == 0
+    text = " ".join(out.stdout.split())
+    assert all(name in text for name in CANDIDATES), [n for n in CANDIDATES if n not in text]

@@ -1160,7 +1160,9 @@ def build_parser() -> argparse.ArgumentParser:
                      help="baseline viscous roll damping of the hull diagnosis: decay (fitted to --decay), ikeda, or "
                           "a coefficient file {nu, alpha, beta[, omega]} (default decay with --decay, else ikeda)")
     dia.add_argument("--candidates", nargs="+", default=None, metavar="LIST",
-                     help="candidate causes of the hull diagnosis (default all)")
+                     help="candidate causes of the hull diagnosis, comma- or space-separated (default all: "
+                          "damping_large_amplitude, bilge_keel, kg, static_heel, gm_modulation, mean_gm_shift, "
+                          "gz_shape, sensor_delay, kxx, flare, bilge, rung)")
     dia.add_argument("--roll-offset-prior-deg", type=float, default=None, metavar="DEG",
                      help="hull diagnosis: prior sd of the roll sensor's zero offset, a nuisance estimated from the "
                           "decays' offsets and the runs' means [deg] (default 0.25; 0: none)")
