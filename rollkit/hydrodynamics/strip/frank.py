@@ -72,6 +72,7 @@ panels: 25 sections x 40 frequencies take about 1 s of CPU with 32 panels and th
 
 from __future__ import annotations
 
+import os
 import warnings
 from functools import lru_cache
 from typing import TYPE_CHECKING
@@ -311,6 +312,35 @@ def _wave_parts(u: np.ndarray, eu: np.ndarray, lm: np.ndarray) -> tuple[np.ndarr
     return F, F + lm
 
 
+def _static_influence(P: np.ndarray, nodes: np.ndarray, nc: np.ndarray,
+                      self_panel: bool) -> tuple[np.ndarray, np.ndarray]:
+    """The frequency-independent (Rankine) part of :func:`_influence`: ``ln r - ln r'``.
+
+    Parameters
+    ----------
+    P : (n_s, n_p) field points (complex); nodes : (n_s, N+1) panel nodes (complex);
+    nc : (n_s, n_p) normals ``n_y + i n_z`` at P.
+    self_panel : the panels are the ones the first N points P lie on (diagonal = π).
+
+    Returns
+    -------
+    pot, dn : (n_s, n_p, N) float, ``[..., i, j]`` = panel j at point i.
+    """
+    Pi = P[:, :, None]                     # (n_s, n_p, 1)
+    A = nodes[:, None, :-1]                # (n_s, 1, N)
+    B = nodes[:, None, 1:]
+    lp, ld = _log_panel(Pi, A, B)
+    ip, idr = _log_panel(Pi, np.conj(A), np.conj(B))
+    n_i = nc[:, :, None]
+    dn_log = np.real(n_i * ld)
+    if self_panel:
+        idx = np.arange(nodes.shape[1] - 1)  # field points start with the panels' midpoints
+        dn_log[:, idx, idx] = np.pi
+    dn_static = dn_log - np.real(n_i * idr)            # (n_s, n_p, N)
+    pot_static = lp - ip
+    return pot_static, dn_static
+
+
 def _influence(P: np.ndarray, nodes: np.ndarray, K: np.ndarray, nc: np.ndarray,
                self_panel: bool) -> tuple[np.ndarray, np.ndarray]:
     """Potential and normal derivative at P of unit-strength source panels.
@@ -329,15 +359,8 @@ def _influence(P: np.ndarray, nodes: np.ndarray, K: np.ndarray, nc: np.ndarray,
     A = nodes[:, None, :-1]                # (n_s, 1, N)
     B = nodes[:, None, 1:]
     e = (B - A) / np.abs(B - A)
-    lp, ld = _log_panel(Pi, A, B)
-    ip, idr = _log_panel(Pi, np.conj(A), np.conj(B))
     n_i = nc[:, :, None]
-    dn_log = np.real(n_i * ld)
-    if self_panel:
-        idx = np.arange(nodes.shape[1] - 1)  # field points start with the panels' midpoints
-        dn_log[:, idx, idx] = np.pi
-    dn_static = dn_log - np.real(n_i * idr)            # (n_s, N, N)
-    pot_static = lp - ip
+    pot_static, dn_static = _static_influence(P, nodes, nc, self_panel)
     # wave part, per frequency: u at the nodes, u = -iK (P - conj Q)
     Kb = K[None, :, None, None]
     w = 1j * (Pi - np.conj(nodes)[:, None, :])                          # (n_s, N, N+1), Re w > 0
@@ -357,6 +380,278 @@ def _influence(P: np.ndarray, nodes: np.ndarray, K: np.ndarray, nc: np.ndarray,
     pot = pot_static[:, None] - 2.0 * pot_F - 2j * np.pi * pot_E
     dn = dn_static[:, None] - 2.0 * np.real(n4 * der_F) - 2j * np.pi * np.real(n4 * der_E)
     return pot, dn
+
+
+# --------------------------------------------------------------------------------------------
+# fast assembly: the wave part of the influence coefficients in one compiled loop (numba)
+# --------------------------------------------------------------------------------------------
+# :func:`_influence` evaluates the entire function E(u) on (sections x frequencies x points x
+# nodes) temporaries, twelve gathers of the Taylor table each: ~3/4 of a dense C11 grid's time.
+# :func:`_assemble_set_py` does the same arithmetic per element, in the same order (the same
+# table, the same Horner scheme, the same asymptotic series), and writes the symmetric and
+# antisymmetric system matrices directly; it agrees with the NumPy reference to rounding
+# (tests/test_strip_fast.py). ``ROLLKIT_NO_NUMBA=1`` (or no numba) keeps the NumPy assembly.
+
+def _cmul(a: complex, b: complex) -> complex:
+    """``a * b`` as NumPy's complex product (replaced by the FMA form where NumPy uses it)."""
+    return complex(a.real * b.real - a.imag * b.imag, a.real * b.imag + a.imag * b.real)
+
+
+def _cdiv(a: complex, b: complex) -> complex:
+    """``a / b`` as NumPy's complex quotient (Smith's algorithm, by the reciprocal)."""
+    ar, ai, br, bi = a.real, a.imag, b.real, b.imag
+    if abs(br) >= abs(bi):
+        rat = bi / br
+        scl = 1.0 / (br + bi * rat)
+        return complex((ar + ai * rat) * scl, (ai - ar * rat) * scl)
+    rat = br / bi
+    scl = 1.0 / (bi + br * rat)
+    return complex((ar * rat + ai) * scl, (ai * rat - ar) * scl)
+
+
+def _cdiv_pre(a: complex, rat: float, scl: float, wide: bool) -> complex:
+    """:func:`_cdiv` by a ``b`` given by its ``rat``, ``scl`` and branch (``|Re b| >= |Im b|``)."""
+    if wide:
+        return complex((a.real + a.imag * rat) * scl, (a.imag - a.real * rat) * scl)
+    return complex((a.real * rat + a.imag) * scl, (a.imag * rat - a.real) * scl)
+
+
+def _numpy_fma_product() -> bool:
+    """Whether NumPy's complex product rounds as ``fma(ar, br, -ai bi)`` (SIMD loops with FMA)."""
+    from fractions import Fraction
+
+    rng = np.random.default_rng(1)
+    a = rng.normal(size=64) + 1j * rng.normal(size=64)
+    b = rng.normal(size=64) + 1j * rng.normal(size=64)
+    got = a * b
+    fused = [float(Fraction(x.real) * Fraction(y.real) - Fraction(x.imag * y.imag)) for x, y in zip(a, b)]
+    plain = [x.real * y.real - x.imag * y.imag for x, y in zip(a, b)]
+    return bool(fused != plain and [float(v) for v in got.real] == fused)
+
+
+def _assemble_set_py(K: np.ndarray, P: np.ndarray, nc: np.ndarray, Qc: np.ndarray, w: np.ndarray,
+                     logw: np.ndarray, e: np.ndarray, ps: np.ndarray, dsn: np.ndarray,
+                     coef: np.ndarray, span: int, n_body: int, col0: int, lid_eye: bool,
+                     A_s: np.ndarray, A_a: np.ndarray, G_s: np.ndarray, G_a: np.ndarray) -> None:
+    """Columns ``col0 : col0 + n_pan`` of the system matrices for one set of source panels.
+
+    Loop form of :func:`_influence` for a panel set and its mirror image (``h = 0`` direct,
+    ``h = 1`` mirrored), combined as in :func:`_solve_chunk` (sum: symmetric, difference:
+    antisymmetric). Rows ``i < n_body`` (body midpoints) get the normal derivative in ``A_*``
+    and the potential in ``G_*``; rows ``i >= n_body`` (lid midpoints) get ``K φ`` in ``A_*``,
+    less ``2π`` on the diagonal of the lid's own panels (``lid_eye``).
+
+    Parameters
+    ----------
+    K : (n_w,) wavenumbers [1/m]; P, nc : (n_s, M) field points and their normals (complex);
+    Qc : (2, n_s, nn) conjugated nodes; w, logw : (2, n_s, M, nn) ``i (P - conj Q)`` and its
+    logarithm; e : (2, n_s, nn-1) panel unit tangents; ps, dsn : (2, n_s, M, nn-1) Rankine
+    potential and normal derivative (:func:`_static_influence`); coef, span : the Taylor
+    table of :func:`_entire_table` and :data:`_TABLE_SPAN`; A_s, A_a : (n_s, n_w, M, M) and
+    G_s, G_a : (n_s, n_w, n_body, M) complex outputs (written in place).
+    """
+    n_s, M = P.shape
+    n_w = K.size
+    nn = Qc.shape[2]
+    n_pan = nn - 1
+    order = coef.shape[0] - 1
+    two_pi = 2.0 * np.pi
+    eQ = np.empty((2, nn), np.complex128)
+    F = np.empty((2, nn), np.complex128)
+    Psi = np.empty((2, nn), np.complex128)
+    eu = np.empty((2, nn), np.complex128)
+    pot = np.empty((2, n_pan), np.complex128)
+    dn = np.empty((2, n_pan), np.complex128)
+    facs = np.empty((2, n_pan), np.complex128)
+    acc = np.empty(2 * nn, np.complex128)
+    term = np.empty(2 * nn, np.complex128)
+    tt = np.empty(2 * nn, np.complex128)
+    lms = np.empty(2 * nn, np.complex128)
+    rat = np.empty(2 * nn)
+    scl = np.empty(2 * nn)
+    wide = np.empty(2 * nn, np.bool_)
+    neg = np.empty(2 * nn, np.bool_)
+    idx = np.empty(2 * nn, np.intp)
+    small = np.empty(2 * nn, np.intp)
+    big = np.empty(2 * nn, np.intp)
+    for s in range(n_s):
+        for iw in range(n_w):
+            k = K[iw]
+            lk = np.log(k)
+            for h in range(2):
+                for q in range(nn):
+                    c = Qc[h, s, q]
+                    eQ[h, q] = np.exp(complex(-k * c.imag, k * c.real))     # e^{iK conj Q}
+            for h in range(2):
+                for j in range(n_pan):
+                    ej = e[h, s, j]
+                    facs[h, j] = _cdiv(complex(ej.imag, -ej.real), complex(k, 0.0))   # -i e / K
+            for i in range(M):
+                p = P[s, i]
+                eP = np.exp(complex(k * p.imag, -k * p.real))                 # e^{-iKP}
+                nci = nc[s, i]
+                # the 2 nn values of F: classified, then the Taylor (Horner) and the asymptotic
+                # recursions run across the elements (independent chains) rather than one by one
+                n_sm = 0
+                n_bg = 0
+                for h in range(2):
+                    for q in range(nn):
+                        m = h * nn + q
+                        wv = w[h, s, i, q]
+                        u = complex(-k * wv.real, -k * wv.imag)
+                        eu[h, q] = _cmul(eP, eQ[h, q])
+                        lg = logw[h, s, i, q]
+                        lms[m] = complex(lk + lg.real, lg.imag)               # ln(-u)
+                        neg[m] = u.imag < 0
+                        r2 = u.real * u.real + u.imag * u.imag
+                        if r2 > 1600.5 or (r2 > 1599.5 and abs(u) >= 40.0):  # |u| >= _ASYMPTOTIC_U
+                            vr = u.real
+                            vi = abs(u.imag)
+                            # Smith's quotient by v = vr + i vi, its two divisions done once
+                            if abs(vr) >= abs(vi):
+                                r_ = vi / vr
+                                wide[m] = True
+                                rat[m] = r_
+                                scl[m] = 1.0 / (vr + vi * r_)
+                            else:
+                                r_ = vr / vi
+                                wide[m] = False
+                                rat[m] = r_
+                                scl[m] = 1.0 / (vi + vr * r_)
+                            term[m] = _cdiv_pre(complex(1.0, 0.0), rat[m], scl[m], wide[m])
+                            acc[m] = term[m]
+                            big[n_bg] = m
+                            n_bg += 1
+                        else:
+                            vr = u.real
+                            vi = abs(u.imag)
+                            cr = np.rint(vr)
+                            ci = np.rint(vi)
+                            ix = int(cr + span) * (span + 1) + int(ci)
+                            idx[m] = ix
+                            tt[m] = complex(vr - cr, vi - ci)
+                            acc[m] = coef[order, ix]
+                            small[n_sm] = m
+                            n_sm += 1
+                for kk in range(order - 1, -1, -1):
+                    for a in range(n_sm):
+                        m = small[a]
+                        acc[m] = _cmul(acc[m], tt[m]) + coef[kk, idx[m]]
+                for n in range(1, 18):
+                    for a in range(n_bg):
+                        m = big[a]
+                        term[m] = _cdiv_pre(-term[m] * n, rat[m], scl[m], wide[m])
+                        acc[m] = acc[m] + term[m]
+                for a in range(n_sm):
+                    m = small[a]
+                    h = m // nn
+                    q = m - h * nn
+                    v = acc[m].conjugate() if neg[m] else acc[m]
+                    Fq = v - _cmul(eu[h, q], lms[m])
+                    F[h, q] = Fq
+                    Psi[h, q] = Fq + lms[m]
+                for a in range(n_bg):
+                    m = big[a]
+                    h = m // nn
+                    q = m - h * nn
+                    if neg[m]:
+                        Fq = acc[m].conjugate() + _cmul(complex(0.0, -np.pi), eu[h, q])
+                    else:
+                        Fq = acc[m] + _cmul(complex(0.0, np.pi), eu[h, q])
+                    F[h, q] = Fq
+                    Psi[h, q] = Fq + lms[m]
+                for h in range(2):
+                    for j in range(n_pan):
+                        ej = e[h, s, j]
+                        fac = facs[h, j]
+                        dP = Psi[h, j + 1] - Psi[h, j]
+                        dE = eu[h, j + 1] - eu[h, j]
+                        pot_F = _cmul(fac, dP).real
+                        pot_E = _cmul(fac, dE).real
+                        pot[h, j] = complex(ps[h, s, i, j] - 2.0 * pot_F, -(two_pi * pot_E))
+                        if i < n_body:
+                            der_F = _cmul(-ej, F[h, j + 1] - F[h, j])
+                            der_E = _cmul(-ej, dE)
+                            dn[h, j] = complex(dsn[h, s, i, j] - 2.0 * _cmul(nci, der_F).real,
+                                               -(two_pi * _cmul(nci, der_E).real))
+                for j in range(n_pan):
+                    c = col0 + j
+                    p_s = pot[0, j] + pot[1, j]
+                    p_a = pot[0, j] - pot[1, j]
+                    if i < n_body:
+                        A_s[s, iw, i, c] = dn[0, j] + dn[1, j]
+                        A_a[s, iw, i, c] = dn[0, j] - dn[1, j]
+                        G_s[s, iw, i, c] = p_s
+                        G_a[s, iw, i, c] = p_a
+                    else:
+                        a_s = complex(k * p_s.real, k * p_s.imag)
+                        a_a = complex(k * p_a.real, k * p_a.imag)
+                        if lid_eye and i - n_body == j:
+                            a_s = a_s - two_pi
+                            a_a = a_a - two_pi
+                        A_s[s, iw, i, c] = a_s
+                        A_a[s, iw, i, c] = a_a
+
+
+def _compile_assembly():
+    """:func:`_assemble_set_py` compiled by numba, or None (``ROLLKIT_NO_NUMBA=1`` or no numba)."""
+    if os.environ.get("ROLLKIT_NO_NUMBA", "").strip().lower() in ("1", "true", "yes", "on"):
+        return None
+    try:
+        import numba
+    except ImportError:
+        return None
+    jit = numba.njit(cache=True, nogil=True, error_model="numpy")
+    g = globals()
+    if _numpy_fma_product():
+        from llvmlite import ir
+        from numba.extending import intrinsic
+
+        @intrinsic
+        def fma(typingctx, a, b, c):
+            sig = numba.types.float64(numba.types.float64, numba.types.float64, numba.types.float64)
+
+            def codegen(context, builder, signature, args):
+                d = ir.DoubleType()
+                fn = builder.module.declare_intrinsic("llvm.fma", [d], ir.FunctionType(d, [d, d, d]))
+                return builder.call(fn, args)
+            return sig, codegen
+
+        def cmul_fma(a, b):
+            return complex(fma(a.real, b.real, -(a.imag * b.imag)), fma(a.real, b.imag, a.imag * b.real))
+        g["_cmul"] = jit(cmul_fma)
+    else:
+        g["_cmul"] = jit(_cmul)
+    g["_cdiv"] = jit(_cdiv)
+    g["_cdiv_pre"] = jit(_cdiv_pre)
+    return jit(_assemble_set_py)
+
+
+_ASSEMBLE = _compile_assembly()
+#: module switch: the compiled assembly when available (tests flip it to compare with NumPy's)
+_FAST = _ASSEMBLE is not None
+
+
+class _PanelSet:
+    """A set of source panels (body or lid) and its mirror image, frequency-independent parts."""
+
+    def __init__(self, P_all: np.ndarray, nc_all: np.ndarray, src: np.ndarray, self_panel: bool) -> None:
+        mirror = -np.conj(src)
+        Pi = P_all[:, :, None]
+        self.Qc = np.ascontiguousarray(np.stack([np.conj(src), np.conj(mirror)]))
+        w = np.stack([1j * (Pi - np.conj(src)[:, None, :]), 1j * (Pi - np.conj(mirror)[:, None, :])])
+        self.w = np.ascontiguousarray(w)
+        self.logw = np.log(self.w)
+        e = []
+        for nodes in (src, mirror):
+            d = nodes[:, 1:] - nodes[:, :-1]
+            e.append(d / np.abs(d))
+        self.e = np.ascontiguousarray(np.stack(e))
+        sd = _static_influence(P_all, src, nc_all, self_panel)
+        sm = _static_influence(P_all, mirror, nc_all, False)
+        self.ps = np.ascontiguousarray(np.stack([sd[0], sm[0]]))
+        self.dsn = np.ascontiguousarray(np.stack([sd[1], sm[1]]))
+        self.n_pan = src.shape[1] - 1
 
 
 # --------------------------------------------------------------------------------------------
@@ -400,9 +695,46 @@ _BYTES_PER_PANEL_PAIR = 16 * 6
 
 def _solve_chunk(omega: np.ndarray, nodes: np.ndarray, lid: np.ndarray | None, P_all: np.ndarray,
                  nc_all: np.ndarray, n2: np.ndarray, n3: np.ndarray, n4: np.ndarray, lengths: np.ndarray,
-                 N: int, n_lid: int, rho: float, g: float, want_sv: bool) -> dict:
-    """Solve the radiation problems of all sections at the frequencies ``omega`` (one chunk)."""
+                 N: int, n_lid: int, rho: float, g: float, want_sv: bool,
+                 panel_sets: list[_PanelSet] | None = None) -> dict:
+    """Solve the radiation problems of all sections at the frequencies ``omega`` (one chunk).
+
+    With ``panel_sets`` (:class:`_PanelSet` of the body and the lid) the systems are assembled by
+    the compiled loop, else by the NumPy reference (:func:`_assemble_reference`).
+    """
     K = omega**2 / g
+    use_lid = lid is not None
+    if panel_sets is not None:
+        A_s, A_a, G_s, G_a = _assemble_fast(K, P_all, nc_all, panel_sets, N)
+    else:
+        A_s, A_a, G_s, G_a = _assemble_reference(K, nodes, lid, P_all, nc_all, N, n_lid)
+    return _solve_assembled(omega, K, A_s, A_a, G_s, G_a, nodes, lid, P_all, n2, n3, n4, lengths, N,
+                            n_lid, rho, want_sv)
+
+
+def _assemble_fast(K: np.ndarray, P_all: np.ndarray, nc_all: np.ndarray, panel_sets: list[_PanelSet],
+                   N: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """System matrices ``A_s, A_a`` (n_s, n_w, M, M) and potentials ``G_s, G_a`` (n_s, n_w, N, M) by
+    the compiled :func:`_assemble_set_py` (body panels, then the lid's)."""
+    n_s, M = P_all.shape
+    n_w = K.size
+    A_s = np.empty((n_s, n_w, M, M), complex)
+    A_a = np.empty_like(A_s)
+    G_s = np.empty((n_s, n_w, N, M), complex)
+    G_a = np.empty_like(G_s)
+    coef = _entire_table()
+    col = 0
+    for k, ps in enumerate(panel_sets):
+        _ASSEMBLE(K, P_all, nc_all, ps.Qc, ps.w, ps.logw, ps.e, ps.ps, ps.dsn, coef, _TABLE_SPAN, N,
+                  col, k > 0, A_s, A_a, G_s, G_a)
+        col += ps.n_pan
+    return A_s, A_a, G_s, G_a
+
+
+def _assemble_reference(K: np.ndarray, nodes: np.ndarray, lid: np.ndarray | None, P_all: np.ndarray,
+                        nc_all: np.ndarray, N: int, n_lid: int
+                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The NumPy assembly of :func:`_solve_chunk` (:func:`_influence` on whole arrays)."""
     use_lid = lid is not None
     def system(src, self_panel):
         pot_d, dn_d = _influence(P_all, src, K, nc_all, self_panel)
@@ -429,6 +761,15 @@ def _solve_chunk(omega: np.ndarray, nodes: np.ndarray, lid: np.ndarray | None, P
         G_a = np.concatenate([pot_a[..., :N, :], lpot_a[..., :N, :]], -1)
     else:
         A_s, A_a, G_s, G_a = dn_s, dn_a, pot_s, pot_a
+    return A_s, A_a, G_s, G_a
+
+
+def _solve_assembled(omega: np.ndarray, K: np.ndarray, A_s: np.ndarray, A_a: np.ndarray, G_s: np.ndarray,
+                     G_a: np.ndarray, nodes: np.ndarray, lid: np.ndarray | None, P_all: np.ndarray,
+                     n2: np.ndarray, n3: np.ndarray, n4: np.ndarray, lengths: np.ndarray, N: int,
+                     n_lid: int, rho: float, want_sv: bool) -> dict:
+    """Source strengths, potentials, coefficients and far-field damping from the assembled systems."""
+    use_lid = lid is not None
     M = N + n_lid
     n_s, n_w = P_all.shape[0], K.size
     rhs_s = np.zeros((n_s, n_w, M, 1), complex)
@@ -564,8 +905,13 @@ def frank_contours(y: ArrayLike, z: ArrayLike, n_points: ArrayLike, omega: Array
     M = N + n_lid
     per_freq = _BYTES_PER_PANEL_PAIR * n_s * M * (M + 1) * (2 if use_lid else 1)
     step = max(1, int(FRANK_CHUNK_BYTES // max(per_freq, 1)))
+    panel_sets = None
+    if _FAST and _ASSEMBLE is not None:
+        panel_sets = [_PanelSet(P_all, nc_all, nodes, True)]
+        if use_lid:
+            panel_sets.append(_PanelSet(P_all, nc_all, lid, False))
     parts = [_solve_chunk(omega[j:j + step], nodes, lid if use_lid else None, P_all, nc_all, n2, n3, n4,
-                          lengths, N, n_lid, rho, g, want_sv=not use_lid)
+                          lengths, N, n_lid, rho, g, want_sv=not use_lid, panel_sets=panel_sets)
              for j in range(0, n_w, step)]
     cat = {key: np.concatenate([q[key] for q in parts], axis=1)
            for key in ("a22", "b22", "a33", "b33", "a44", "b44", "a24", "b24", "phi2", "phi3", "phi4")}
