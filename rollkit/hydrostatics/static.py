@@ -77,7 +77,10 @@ Jacobian is exact and cheap — ``∂A/∂w = b`` (the waterline breadth) — so
 all batch members iterating together (vectorised 2 x 2 solves; steps limited to half the
 hull depth; converged members leave the batch). Trims are not capped: a crest near an end of
 a fine hull can give several degrees of trim, where the small-trim model is an approximation
-(the result's ``trim`` tells).
+(the result's ``trim`` tells). This is the reference path (``gz_in_waves(method="reference")``);
+the default fast path (:mod:`rollkit.hydrostatics._gz_batch`) builds the same table by edge
+spans and, with numba, runs the same Newton steps member by member, compiled; the two agree
+to rounding.
 """
 
 from __future__ import annotations
