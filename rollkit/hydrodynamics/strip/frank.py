@@ -74,6 +74,7 @@ from __future__ import annotations
 
 import os
 import warnings
+from concurrent.futures import ThreadPoolExecutor
 from functools import lru_cache
 from typing import TYPE_CHECKING
 
@@ -819,6 +820,30 @@ def _solve_assembled(omega: np.ndarray, K: np.ndarray, A_s: np.ndarray, A_a: np.
                 phi2=phi2, phi3=phi3, phi4=phi4, far=far, sv_s=sv_s, sv_a=sv_a)
 
 
+def _threads() -> int:
+    """Threads of the compiled path: ``OMP_NUM_THREADS`` when set (e.g. 1 under parallel test
+    workers), else the number of CPUs."""
+    try:
+        return max(1, int(os.environ.get("OMP_NUM_THREADS", "") or (os.cpu_count() or 1)))
+    except ValueError:
+        return max(1, os.cpu_count() or 1)
+
+
+def _merge_sections(pieces: list[dict]) -> dict:
+    """One :func:`_solve_chunk` result from those of consecutive groups of sections."""
+    if len(pieces) == 1:
+        return pieces[0]
+    out = {}
+    for key, value in pieces[0].items():
+        if key == "far":
+            out[key] = {k: np.concatenate([q[key][k] for q in pieces], axis=0) for k in value}
+        elif value is None:
+            out[key] = None
+        else:
+            out[key] = np.concatenate([q[key] for q in pieces], axis=0)
+    return out
+
+
 def frank_contours(y: ArrayLike, z: ArrayLike, n_points: ArrayLike, omega: ArrayLike, *,
                    n_panels: int = 32, rho: float = 1025.0, g: float = 9.81,
                    irregular: str = "lid") -> Section2D:
@@ -905,14 +930,33 @@ def frank_contours(y: ArrayLike, z: ArrayLike, n_points: ArrayLike, omega: Array
     M = N + n_lid
     per_freq = _BYTES_PER_PANEL_PAIR * n_s * M * (M + 1) * (2 if use_lid else 1)
     step = max(1, int(FRANK_CHUNK_BYTES // max(per_freq, 1)))
-    panel_sets = None
     if _FAST and _ASSEMBLE is not None:
-        panel_sets = [_PanelSet(P_all, nc_all, nodes, True)]
-        if use_lid:
-            panel_sets.append(_PanelSet(P_all, nc_all, lid, False))
-    parts = [_solve_chunk(omega[j:j + step], nodes, lid if use_lid else None, P_all, nc_all, n2, n3, n4,
-                          lengths, N, n_lid, rho, g, want_sv=not use_lid, panel_sets=panel_sets)
-             for j in range(0, n_w, step)]
+        # the compiled loop releases the GIL, and so does the stacked solve: the sections are
+        # split among threads (each section's numbers do not depend on the others')
+        n_thr = max(1, min(_threads(), n_s))
+        groups = [slice(a[0], a[-1] + 1) for a in np.array_split(np.arange(n_s), n_thr)]
+        sets = []
+        for sl in groups:
+            ps = [_PanelSet(P_all[sl], nc_all[sl], nodes[sl], True)]
+            if use_lid:
+                ps.append(_PanelSet(P_all[sl], nc_all[sl], lid[sl], False))
+            sets.append(ps)
+
+        def solve_group(k: int, j: int) -> dict:
+            sl = groups[k]
+            return _solve_chunk(omega[j:j + step], nodes[sl], lid[sl] if use_lid else None, P_all[sl],
+                                nc_all[sl], n2[sl], n3[sl], n4[sl], lengths[sl], N, n_lid, rho, g,
+                                want_sv=not use_lid, panel_sets=sets[k])
+
+        parts = []
+        with ThreadPoolExecutor(max_workers=n_thr) as pool:
+            for j in range(0, n_w, step):
+                pieces = list(pool.map(solve_group, range(n_thr), [j] * n_thr))
+                parts.append(_merge_sections(pieces))
+    else:
+        parts = [_solve_chunk(omega[j:j + step], nodes, lid if use_lid else None, P_all, nc_all, n2, n3,
+                              n4, lengths, N, n_lid, rho, g, want_sv=not use_lid)
+                 for j in range(0, n_w, step)]
     cat = {key: np.concatenate([q[key] for q in parts], axis=1)
            for key in ("a22", "b22", "a33", "b33", "a44", "b44", "a24", "b24", "phi2", "phi3", "phi4")}
     far = {key: np.concatenate([q["far"][key] for q in parts], axis=1) for key in parts[0]["far"]}
