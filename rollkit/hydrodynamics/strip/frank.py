@@ -67,7 +67,11 @@ corners): 32 panels per half section give ~1-1.5 % on added mass and damping, 64
 half that; :func:`frank_contours` with two panel counts allows Richardson extrapolation. The
 entire function ``e^u (E1(u) + ln u)`` is evaluated from a table of Taylor expansions (built
 once from ``scipy.special.exp1``), the rest is vectorised over sections, frequencies and
-panels: 25 sections x 40 frequencies take about 1 s of CPU with 32 panels and the lid.
+panels: 25 sections x 40 frequencies take about 1 s of CPU with 32 panels and the lid. With
+numba the system matrices are assembled instead by one compiled loop per panel set
+(:func:`_assemble_set_py`, the same operations in the same order, NumPy's rounding of complex
+products and quotients included: the same numbers to the last bit), the sections split among
+threads; ``ROLLKIT_NO_NUMBA=1`` or ``frank._FAST = False`` selects the NumPy reference.
 """
 
 from __future__ import annotations
@@ -948,11 +952,14 @@ def frank_contours(y: ArrayLike, z: ArrayLike, n_points: ArrayLike, omega: Array
                                 nc_all[sl], n2[sl], n3[sl], n4[sl], lengths[sl], N, n_lid, rho, g,
                                 want_sv=not use_lid, panel_sets=sets[k])
 
-        parts = []
-        with ThreadPoolExecutor(max_workers=n_thr) as pool:
-            for j in range(0, n_w, step):
-                pieces = list(pool.map(solve_group, range(n_thr), [j] * n_thr))
-                parts.append(_merge_sections(pieces))
+        if n_thr == 1:
+            parts = [solve_group(0, j) for j in range(0, n_w, step)]
+        else:
+            parts = []
+            with ThreadPoolExecutor(max_workers=n_thr) as pool:
+                for j in range(0, n_w, step):
+                    pieces = list(pool.map(solve_group, range(n_thr), [j] * n_thr))
+                    parts.append(_merge_sections(pieces))
     else:
         parts = [_solve_chunk(omega[j:j + step], nodes, lid if use_lid else None, P_all, nc_all, n2, n3,
                               n4, lengths, N, n_lid, rho, g, want_sv=not use_lid)
