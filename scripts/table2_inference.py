@@ -76,6 +76,8 @@ def main(argv: list[str] | None = None) -> int:
                            roll_damping="ikeda" if coef is None else "coefficients", coefficients=coef,
                            predict_damping=a.predict.split(","), predict_coefficients=pcoef,
                            duration_s=a.duration_s, ship_dir=tmp, progress=lambda m: print(m, flush=True))
+        ds.attrs["inference_damping"] = {"ikeda": "ikeda", "decay": "decay: the fit of data/c11/decay/c11_0kn_run*.csv "
+                                         "(SYNTHETIC, T44 22.78 s)"}.get(tag, f"coefficient file {a.damping}")
         ds.attrs["ship"] = str(Path(a.ship).relative_to(ROOT)) if Path(a.ship).is_relative_to(ROOT) else a.ship
         write_netcdf(ds, OUT / f"loo_{a.menu}_{tag}.nc")
         src = Path(tmp) / "fold_all.json"

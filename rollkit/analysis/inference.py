@@ -416,4 +416,5 @@ def _dataset(rows: list[dict], tests: list[str], measured: np.ndarray, dampings:
                       attrs={"candidates": ",".join(candidates), "inference_damping": roll_damping,
                              "measured": "Table 2's steady amplitudes (measured)",
                              "reconstructed": "the hull and loading of the analyst's ship file",
-                             "synthetic": "none of the inputs (decay-based damping: synthetic decays)"})
+                             "synthetic": "the decay records behind any decay-based damping (rollkit.lab); "
+                                          "nothing else"})
