@@ -158,3 +158,29 @@ def test_gz_compiled_loop_equals_numpy_loop(c11):
     np.testing.assert_allclose(out[0]["roll"].values, out[1]["roll"].values, rtol=0, atol=1e-10)
     np.testing.assert_array_equal(out[0]["capsized"].values, out[1]["capsized"].values)
     np.testing.assert_allclose(out[0]["capsize_time"].values, out[1]["capsize_time"].values, equal_nan=True)
+
+
+@pytest.mark.slow
+def test_6dof_trajectory_lean_pressure_kernel_equals_references(c11, monkeypatch):
+    """The 6dof rung's whole trajectory with the lean pressure kernel (``pressure._LEAN``) equals
+    those with the compiled kernel it replaced and with the NumPy path, to 1e-10 of each dof's range."""
+    from rollkit.dynamics.hull import HullSimulator, RegularWave
+    from rollkit.hydrodynamics.retardation import RadiationModel
+    from rollkit.hydrostatics import pressure
+
+    if pressure._lean is None:
+        pytest.skip("numba not available (ROLLKIT_NO_NUMBA or not installed): forces_array is forces()")
+    rad = RadiationModel.from_ship(c11, 0.0, omega=np.linspace(0.1, 2.0, 40))
+    sim = HullSimulator(c11, "6dof", radiation_model=rad)
+    dofs = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+    out = {}
+    for name, fast, lean in (("lean", True, True), ("kernel", True, False), ("numpy", False, False)):
+        monkeypatch.setattr(pressure, "_FAST", fast)
+        monkeypatch.setattr(pressure, "_LEAN", lean)
+        r = sim.simulate(RegularWave(6.0, 262.0, heading_rad=0.3), duration_s=200.0, roll0_rad=np.radians([2.0, 15.0]),
+                         analyse=False)
+        out[name] = np.stack([r[d].values for d in dofs])
+    scale = np.abs(out["kernel"]).max(axis=(1, 2), keepdims=True)
+    assert np.all(scale[[2, 3, 4], 0, 0] > 0)
+    for ref in ("kernel", "numpy"):
+        np.testing.assert_allclose(out["lean"] / scale, out[ref] / scale, rtol=0, atol=1e-10, err_msg=ref)

@@ -120,6 +120,10 @@ With numba installed (a dependency) the same integrals run compiled instead (:fu
 one loop over batch × stations × edges, no temporaries, the exponential moments on wet edges
 only; JIT-compiled on the first call and cached in ``__pycache__``), equal to the NumPy path to
 ~1e-15 relative; ``ROLLKIT_NO_NUMBA=1`` in the environment forces the NumPy reference path.
+The time loop's :meth:`HullPressure.forces_array` runs a leaner compiled kernel (:func:`_lean_py`:
+the pose, levels and hull constants inside the loop, totals only, one series length per row,
+interleaved Horner chains; ~1.5x fewer microseconds per call than :func:`_kernel_py`, equal to it
+to ~1e-15 relative; ``_LEAN = False`` selects :func:`_kernel_py`, ``benchmarks/bench_pressure_fast.py``).
 
 Limitations: the wave is level across each section (no transverse slope, hence no sway force
 or wave roll moment from the slope in oblique seas: exact in head and following seas, an
@@ -232,6 +236,12 @@ _C_TERMS = np.array([0.0] + [(1.5e-15 * factorial(j)) ** (1.0 / j) for j in rang
 assert _C_TERMS[_J_FAST] > _SMALL_C
 _EINV = np.array([1.0 / factorial(j) for j in range(_J_FAST + 3)])
 _COEF_FAST = np.ascontiguousarray(_SERIES[2][:_J_FAST + 3])
+# the lean kernel's tables in one array (:func:`_lean_py`): the series of E_2 and of e^c (1/j!)
+# to whole groups of four terms, and c_terms (inf beyond)
+_LEAN_TAB = np.full((3, 4 * ((_J_FAST + 2 + 3) // 4)), np.inf)
+_LEAN_TAB[0] = _series_coefficients(2)[:_LEAN_TAB.shape[1]]
+_LEAN_TAB[2] = [1.0 / factorial(j) for j in range(_LEAN_TAB.shape[1])]
+_LEAN_TAB[1, :_C_TERMS.size] = _C_TERMS
 
 
 def _kernel_py(ys, zs, cphi, sphi, w, kvec, zeta, zx, th, weights, wx, xg_arm, kg, eps2, coef,
@@ -406,16 +416,250 @@ def _kernel_py(ys, zs, cphi, sphi, w, kvec, zeta, zx, th, weights, wx, xg_arm, k
         out_tot[5, b] = t_vol
 
 
+# ---------------------------------------------------------------- lean compiled kernel (time stepping)
+# :meth:`HullPressure.forces_array`'s kernel: the integrals of :func:`_kernel_py` in one pass over
+# the edges, for the totals only. Differences from :func:`_kernel_py` (same formulas, same order
+# of the sums):
+# * the pose enters as (heave, roll, pitch): cos φ, sin φ and the station levels ``w`` are
+#   computed in the loop (no (batch, stations) temporaries), the hull's constants come packed in
+#   three arrays (few arguments: numba's dispatch costs ~0.2 µs per argument);
+# * no per-station outputs; the totals times ρg go to ``out`` and their sum is returned (a
+#   non-finite sum flags a non-finite force, without a NumPy pass in the caller);
+# * the Taylor series of the exponential moments has one length per batch row, that of the
+#   longest *ordinary* edge (length ≤ ``_LEAN_EDGE_CAP`` times the median edge, precomputed:
+#   ``|c| = k |Δη| ≤ k L``), instead of one per edge chosen by a search (the search and the
+#   variable loop length cost branch mispredictions); the few long edges (flat bottom, deck)
+#   keep the per-edge search. Extra terms are below 1.5e-15 of the sum: the moments agree with
+#   :func:`_kernel_py`'s to ~1e-16 relative (tests/test_pressure_fast.py).
+_LEAN_EDGE_CAP = 3.0        # ordinary edges: length <= this times the median edge length
+_USE_EXP, _NONE, _SURGE, _TILT, _WAVY = 1, 2, 4, 8, 16     # flag bits of :func:`_lean_py`
+
+
+def _lean_py(geom, stn, cst, tab, heave, roll, pitch, zeta, zx, kvec, flags, out):  # pragma: no cover - compiled
+    """Totals ``out[(fx, fz, mx, my, mz), b]`` [N, N m] of the pose ``(heave, roll, pitch)[b]``; returns their sum.
+
+    ``geom`` (3, S, M+1): closed polygons ``y``, ``z`` [m] and (row 2, index j ≥ 1) 1.0 where
+    edge ``j-1 → j`` is long; ``stn`` (4, S): ``x - x_ref``, quadrature weights, weights ×
+    ``(x - x_G)``, ``x - x_G`` [m]; ``cst``: ``KG, eps², d_G - KG, x_ref - x_G, ρg, L_cap,
+    _J_FAST``; ``tab`` (3, 4n): series coefficients of ``E_2``, ``c_terms``, ``1/j!``; ``flags``: bits
+    ``_USE_EXP, _NONE, _SURGE, _TILT, _WAVY`` (ζ added to the level).
+    """
+    use_exp = (flags & 1) != 0
+    none = (flags & 2) != 0
+    surge = (flags & 4) != 0
+    tilt_arm = (flags & 8) != 0
+    wavy = (flags & 16) != 0
+    nb = heave.shape[0]
+    ns = geom.shape[1]
+    nv = geom.shape[2]
+    kg = cst[0]
+    eps2 = cst[1]
+    dgk = cst[2]
+    xrl = cst[3]
+    rg = cst[4]
+    lcap = cst[5]
+    n_j = int(cst[6])               # _J_FAST: terms for |c| < 0.5
+    total = 0.0
+    for b in range(nb):
+        cp = np.cos(roll[b])
+        sp = np.sin(roll[b])
+        th = pitch[b]
+        lvl = kg * cp + dgk - heave[b] + th * xrl
+        k = kvec[b] if use_exp else 0.0
+        xi_g = -kg * sp
+        v_g = kg * cp
+        # series length of the ordinary edges (|c| <= k L_cap), the criterion of _n_terms
+        cc = k * lcap
+        nt_fix = 1
+        if cc >= 0.5:
+            nt_fix = n_j
+        else:
+            while cc >= tab[1, nt_fix]:
+                nt_fix += 1
+        nt_fix += 2
+        t_fx = 0.0
+        t_fz = 0.0
+        t_mx = 0.0
+        t_my = 0.0
+        t_mz = 0.0
+        for s in range(ns):
+            ws = th * stn[0, s]
+            ws += lvl
+            zs_ = 0.0
+            if wavy:
+                zs_ = zeta[b, s]
+                ws += zs_
+            area2 = 0.0
+            mxi6 = 0.0
+            meta = 0.0
+            i0 = 0.0
+            i12 = 0.0
+            i2 = 0.0
+            bw = 0.0
+            bw1 = 0.0
+            y = geom[0, s, 0]
+            z = geom[1, s, 0]
+            xi0 = cp * y - sp * z
+            eta0 = (sp * y + cp * z) - ws
+            b0 = eta0 if not eta0 > 0.0 else 0.0
+            e0 = np.exp(k * b0) if use_exp else 1.0
+            for j in range(1, nv):
+                y = geom[0, s, j]
+                z = geom[1, s, j]
+                xi1 = cp * y - sp * z
+                eta1 = (sp * y + cp * z) - ws
+                b1 = eta1 if not eta1 > 0.0 else 0.0
+                db = b1 - b0
+                r = 0.0
+                if db != 0.0 or none:
+                    dv = eta1 - eta0
+                    r = (xi1 - xi0) * dv / (dv * dv + eps2)
+                if none:
+                    d0 = 1.0 if eta0 > 0.0 else 0.0
+                    d1 = 1.0 if eta1 > 0.0 else 0.0
+                    sg = d1 - d0
+                    if sg != 0.0:
+                        xc = xi0 - r * eta0
+                        bw += sg * xc
+                        bw1 += (sg * xc) * xc
+                if db != 0.0:
+                    a0 = xi0 - (eta0 - b0) * r
+                    da = r * db
+                    a1 = a0 + da
+                    q0 = a0 + a1
+                    area2 += q0 * db
+                    mxi6 += (q0 * a1 + a0 * a0) * db
+                    meta += ((a0 * b0 + 0.5 * (a0 * db + da * b0)) + (1.0 / 3.0) * da * db) * db
+                    if use_exp:
+                        kb1 = k * b1
+                        c = kb1 - k * b0
+                        ac = abs(c)
+                        if ac < 0.5:
+                            if geom[2, s, j] != 0.0:    # long edge: its own series length
+                                nt = 1
+                                while ac >= tab[1, nt]:
+                                    nt += 1
+                                nt += 2
+                            else:
+                                nt = nt_fix
+                            # the two series (E_2 and e^c) by four interleaved Horner chains in
+                            # c^4 each, the length rounded up to whole groups of four terms
+                            c2 = c * c
+                            c4 = c2 * c2
+                            top = 4 * ((nt + 3) // 4)
+                            p0 = tab[0, top - 4]
+                            p1 = tab[0, top - 3]
+                            p2 = tab[0, top - 2]
+                            p3 = tab[0, top - 1]
+                            q0 = tab[2, top - 4]
+                            q1 = tab[2, top - 3]
+                            q2 = tab[2, top - 2]
+                            q3 = tab[2, top - 1]
+                            for t in range(top - 8, -1, -4):
+                                p0 = p0 * c4 + tab[0, t]
+                                p1 = p1 * c4 + tab[0, t + 1]
+                                p2 = p2 * c4 + tab[0, t + 2]
+                                p3 = p3 * c4 + tab[0, t + 3]
+                                q0 = q0 * c4 + tab[2, t]
+                                q1 = q1 * c4 + tab[2, t + 1]
+                                q2 = q2 * c4 + tab[2, t + 2]
+                                q3 = q3 * c4 + tab[2, t + 3]
+                            f2 = (p0 + c * p1) + c2 * (p2 + c * p3)
+                            e1 = e0 * ((q0 + c * q1) + c2 * (q2 + c * q3))
+                            f2 = f2 * e0
+                            f1 = (e1 - c * f2) * 0.5
+                            f0 = e1 - c * f1
+                        else:
+                            e1 = np.exp(kb1)
+                            inv = 1.0 / c
+                            f0 = (e1 - e0) * inv
+                            f1 = (e1 - f0) * inv
+                            f2 = (e1 - 2.0 * f1) * inv
+                        g0 = a0 * f0 + da * f1
+                        g1 = a0 * f1 + da * f2
+                        i0 += g0 * db
+                        i12 += (a0 * g0 + da * g1) * db
+                        i2 += (b0 * g0 + db * g1) * db
+                        e0 = e1
+                xi0 = xi1
+                eta0 = eta1
+                b0 = b1
+            bw1 = 0.5 * bw1
+            area = 0.5 * area2
+            m_xi = (1.0 / 6.0) * mxi6
+            arm = ws - v_g
+            if use_exp:
+                i1 = 0.5 * i12
+                kz = k * zs_
+                if none:
+                    ekz = np.exp(kz)
+                    alpha = zs_ * ekz
+                    gamma = ekz
+                else:
+                    alpha = zs_
+                    gamma = 1.0 - kz
+                ka = k * alpha
+                fz = area - ka * i0
+                mx = (m_xi - xi_g * area) - ka * (i1 - xi_g * i0)
+                mv = (meta + arm * area) - ka * (i2 + arm * i0)
+            else:
+                i0 = area
+                i1 = m_xi
+                i2 = meta
+                gamma = 1.0
+                alpha = 0.0
+                fz = area
+                mx = m_xi - xi_g * area
+                mv = meta + arm * area
+            P = 0.0
+            if none:
+                P = alpha - zs_
+                fz = fz + P * bw
+                mx = mx + P * (bw1 - xi_g * bw)
+                mv = mv + P * arm * bw
+            W = stn[1, s]
+            t_fz += fz * W
+            t_mx += mx * W
+            t_my -= fz * stn[2, s]
+            if tilt_arm:
+                mv = th * mv
+                t_my -= mv * W
+            if surge:
+                zxs = zx[b, s]
+                gi0 = gamma * i0
+                fx = -zxs * gi0
+                myv = -zxs * (gamma * i2 + arm * gi0)
+                mz = zxs * (gamma * (i1 - xi_g * i0))
+                if none:
+                    fx = fx - zxs * P * bw
+                    myv = myv - zxs * P * arm * bw
+                    mz = mz + zxs * P * (bw1 - xi_g * bw)
+                t_fx += fx * W
+                t_mz += mz * W
+                t_my += myv * W
+        out[0, b] = t_fx * rg
+        out[1, b] = t_fz * rg
+        out[2, b] = t_mx * rg
+        out[3, b] = t_my * rg
+        out[4, b] = t_mz * rg
+        total += (out[0, b] + out[1, b]) + (out[2, b] + out[3, b]) + out[4, b]
+    return total
+
+
 try:
     if os.environ.get("ROLLKIT_NO_NUMBA", "").strip().lower() in ("1", "true", "yes", "on"):
         raise ImportError("ROLLKIT_NO_NUMBA set")
     import numba as _numba
 except ImportError:   # the NumPy reference path only
     _kernel = None
+    _lean = None
 else:
     _kernel = _numba.njit(cache=True, fastmath=False, error_model="numpy", nogil=True)(_kernel_py)
+    _lean = _numba.njit(cache=True, fastmath=False, error_model="numpy", nogil=True)(_lean_py)
 
 _FAST = _kernel is not None   # module switch (tests flip it to compare with the NumPy path)
+#: forces_array by the lean kernel (:func:`_lean_py`); False: by :func:`_kernel_py` (its reference)
+_LEAN = _lean is not None
 
 
 def exp_moments(c: np.ndarray | float, n_max: int = 3) -> np.ndarray:
@@ -676,6 +920,19 @@ class HullPressure:
         self._xr = self.x - self.x_ref
         self._xg = np.ascontiguousarray(self.x - self.lcg, dtype=float)
         self.n_stations = self.x.size
+        # the lean kernel's packed constants (:func:`_lean_py`): polygons and long-edge flags,
+        # station rows, scalars, series tables
+        length = np.hypot(np.diff(yy, axis=1), np.diff(zz, axis=1))            # (S, M) edge lengths [m]
+        ordinary = length <= _LEAN_EDGE_CAP * float(np.median(length))
+        geom = np.zeros((3,) + yy.shape)
+        geom[0], geom[1] = yy, zz
+        geom[2, :, 1:] = ~ordinary
+        self._lean_geom = geom
+        self._lean_stn = np.ascontiguousarray(np.stack([self._xr, self.weights, self._wx, self._xg]), dtype=float)
+        self._lean_cst = np.array([self.kg, self._eps2, 0.0 if self._d_g is None else self._d_g - self.kg,
+                                   self.x_ref - self.lcg, self._rg, float(length[ordinary].max(initial=0.0)),
+                                   float(_J_FAST)])
+        self._lean_dummy: dict[int, tuple[np.ndarray, np.ndarray]] = {}
 
     # ------------------------------------------------------------------ pose -> water level
     def level(self, heave_m: np.ndarray | float, roll_rad: np.ndarray | float,
@@ -1009,7 +1266,8 @@ class HullPressure:
         caller passes float arrays of the documented shapes — ``heave_m, roll_rad, pitch_rad``
         ``(batch,)`` (``pitch_rad`` contiguous), ``zeta_m, zeta_x`` ``(batch, n_stations)``
         contiguous or None, ``k_rad_m`` ``(batch,)`` contiguous, > 0 — and ``|roll| < π/2``. Without numba this is :meth:`forces`. A
-        non-finite result still raises (as :meth:`forces`).
+        non-finite result still raises (as :meth:`forces`). With numba the lean kernel
+        (:func:`_lean_py`, module switch ``_LEAN``) computes it, else :func:`_kernel_py`.
 
         Returns
         -------
@@ -1020,6 +1278,39 @@ class HullPressure:
             f = self.forces(heave_m, roll_rad, pitch_rad, zeta_m, zeta_x, 0.0 if k_rad_m is None else k_rad_m,
                             stretching=stretching, smith=smith, tilt_arm=tilt_arm)
             return np.stack([f.fx, f.fz, f.mx, f.my, f.mz])
+        if _LEAN:
+            return self._forces_lean(heave_m, roll_rad, pitch_rad, zeta_m, zeta_x, k_rad_m, stretching, smith,
+                                     tilt_arm)
+        return self._forces_array_kernel(heave_m, roll_rad, pitch_rad, zeta_m, zeta_x, k_rad_m, stretching,
+                                         smith, tilt_arm)
+
+    def _forces_lean(self, heave_m, roll_rad, pitch_rad, zeta_m, zeta_x, k_rad_m, stretching, smith,
+                     tilt_arm) -> np.ndarray:
+        """:meth:`forces_array` by the lean kernel (:func:`_lean_py`): one compiled call, ~12 arguments."""
+        nb = heave_m.shape[0]
+        use_exp = bool(smith) and zeta_m is not None and k_rad_m is not None
+        flags = ((_USE_EXP | (_NONE if stretching == "none" else 0)) if use_exp else 0) | (
+            (_SURGE if zeta_x is not None else 0) | (_TILT if tilt_arm else 0) | (_WAVY if zeta_m is not None else 0))
+        if zeta_m is None or zeta_x is None or not use_exp:
+            dummy = self._lean_dummy.get(nb)
+            if dummy is None:
+                if len(self._lean_dummy) > 8:
+                    self._lean_dummy.clear()
+                dummy = self._lean_dummy[nb] = (np.zeros((nb, self.n_stations)), np.zeros(nb))
+            zeta_m = dummy[0] if zeta_m is None else zeta_m
+            zeta_x = dummy[0] if zeta_x is None else zeta_x
+            k_rad_m = k_rad_m if use_exp else dummy[1]
+        out = np.empty((5, nb))
+        total = _lean(self._lean_geom, self._lean_stn, self._lean_cst, _LEAN_TAB, heave_m, roll_rad, pitch_rad,
+                      zeta_m, zeta_x, k_rad_m, flags, out)
+        if not math.isfinite(total):
+            self._raise_nonfinite(heave_m, roll_rad, pitch_rad, zeta_m if flags & _WAVY else None,
+                                  zeta_x if flags & _SURGE else None)
+        return out
+
+    def _forces_array_kernel(self, heave_m, roll_rad, pitch_rad, zeta_m, zeta_x, k_rad_m, stretching, smith,
+                             tilt_arm) -> np.ndarray:
+        """:meth:`forces_array` by :func:`_kernel_py` (the lean kernel's reference; ``_LEAN = False``)."""
         nb = heave_m.shape[0]
         cphi, sphi = np.cos(roll_rad), np.sin(roll_rad)
         w = pitch_rad[:, None] * self._xr
