@@ -184,3 +184,152 @@ def test_6dof_trajectory_lean_pressure_kernel_equals_references(c11, monkeypatch
     assert np.all(scale[[2, 3, 4], 0, 0] > 0)
     for ref in ("kernel", "numpy"):
         np.testing.assert_allclose(out["lean"] / scale, out[ref] / scale, rtol=0, atol=1e-10, err_msg=ref)
+
+
+# ---------------------------------------------------------------- the hull rungs' compiled loop
+def _hull_both(sim, *args, **kw):
+    """The same simulate call with the compiled loop and with the Python loop: (compiled, python) Datasets."""
+    out = []
+    for compiled in (True, False):
+        sim.compiled = compiled
+        out.append(sim.simulate(*args, analyse=False, **kw))
+    sim.compiled = True
+    return out
+
+
+def _assert_same_trajectory(fast, ref):
+    """Whole trajectories equal to 1e-10 of each dof's range; the same capsizes at the same times."""
+    dofs = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+    a = np.stack([fast[d].values for d in dofs])
+    b = np.stack([ref[d].values for d in dofs])
+    assert np.isfinite(a).all()
+    scale = np.maximum(np.abs(b).max(axis=(1, 2), keepdims=True), 1e-300)
+    np.testing.assert_allclose(a / scale, b / scale, rtol=0, atol=1e-10)
+    np.testing.assert_array_equal(fast["capsized"].values, ref["capsized"].values)
+    np.testing.assert_allclose(fast["capsize_time"].values, ref["capsize_time"].values, equal_nan=True)
+
+
+@pytest.fixture(scope="module")
+def rad_c11(c11):
+    from rollkit.hydrodynamics.retardation import RadiationModel
+
+    return RadiationModel.from_ship(c11, 0.0, omega=np.linspace(0.1, 2.0, 40))
+
+
+def _needs_hull_loop():
+    from rollkit.dynamics import hull_loop
+
+    if not hull_loop.available():
+        pytest.skip("numba not available (ROLLKIT_NO_NUMBA or not installed): only the Python loop exists")
+
+
+@pytest.mark.slow
+def test_hull_compiled_loop_6dof_memory_wave_batch(c11, rad_c11):
+    """6dof, memory radiation, an oblique wave, several runs with their own dampers."""
+    from rollkit.dynamics.hull import HullSimulator, RegularWave
+
+    _needs_hull_loop()
+    sim = HullSimulator(c11, "6dof", radiation_model=rad_c11)
+    dampers = [_ikeda(0.3), ViscousRollDamping("polynomial", 3.0e9, 0.001, 0.04, 0.2), ViscousRollDamping()]
+    fast, ref = _hull_both(sim, RegularWave(6.0, 262.0, heading_rad=0.3), duration_s=150.0,
+                           roll0_rad=np.radians([2.0, 15.0, 8.0]), heave0_m=[0.0, 0.3, -0.2], roll_damping=dampers)
+    _assert_same_trajectory(fast, ref)
+    assert np.abs(ref["sway"].values).max() > 0 and np.abs(ref["yaw"].values).max() > 0
+
+
+@pytest.mark.slow
+def test_hull_compiled_loop_6dof_calm_and_per_run_waves(c11, rad_c11):
+    """6dof, calm water; and a batch of runs in different waves (one calm, diffraction on) with a ramp."""
+    from rollkit.dynamics.hull import HullSimulator, RegularWave
+
+    _needs_hull_loop()
+    sim = HullSimulator(c11, "6dof", radiation_model=rad_c11)
+    fast, ref = _hull_both(sim, None, duration_s=100.0, roll0_rad=np.radians([10.0, 3.0]), pitch0_rad=0.002)
+    _assert_same_trajectory(fast, ref)
+    waves = [RegularWave(6.0, 262.0), None, RegularWave(4.0, 150.0, heading_rad=2.0, phase_rad=0.7)]
+    fast, ref = _hull_both(sim, waves=waves, duration_s=120.0, roll0_rad=np.radians([5.0, 5.0, 1.0]),
+                           ramp_s=30.0, sample_dt_s=0.5)
+    _assert_same_trajectory(fast, ref)
+
+
+@pytest.mark.slow
+def test_hull_compiled_loop_3dof_constant_radiation(c11, rad_c11):
+    """3dof with constant radiation coefficients, in calm water and in a wave (unstretched, no Smith)."""
+    from rollkit.dynamics.hull import HullSimulator, RegularWave
+
+    _needs_hull_loop()
+    sim = HullSimulator(c11, "3dof", radiation="constant", radiation_model=rad_c11)
+    fast, ref = _hull_both(sim, None, duration_s=150.0, roll0_rad=np.radians([12.0, 4.0]))
+    _assert_same_trajectory(fast, ref)
+    sim = HullSimulator(c11, "3dof", radiation="constant", radiation_model=rad_c11, stretching="none", smith=False)
+    fast, ref = _hull_both(sim, RegularWave(7.0, 200.0, heading_rad=2.8), duration_s=150.0,
+                           roll0_rad=np.radians([3.0, 9.0]), roll_damping=[_ikeda(0.3), _ikeda(0.28, 2.0)])
+    _assert_same_trajectory(fast, ref)
+
+
+@pytest.mark.slow
+def test_hull_compiled_loop_3dof_memory_heeling_arm_capsize(c11, rad_c11):
+    """3dof, memory radiation, a heeling arm; every run capsizes (the output after the last one held)."""
+    from rollkit.dynamics.hull import HullSimulator, RegularWave
+
+    _needs_hull_loop()
+    sim = HullSimulator(c11, "3dof", radiation_model=rad_c11, capsize_angle_rad=math.radians(25), heel_arm_m=0.5)
+    fast, ref = _hull_both(sim, RegularWave(8.0, 150.0, heading_rad=1.4), duration_s=150.0,
+                           roll0_rad=np.radians([24.0, 5.0, 20.0]), sample_dt_s=0.5)
+    _assert_same_trajectory(fast, ref)
+    assert ref["capsized"].values.all()
+
+
+@pytest.mark.slow
+def test_hull_compiled_loop_6dof_some_capsize_heeling_arm(c11, rad_c11):
+    """6dof, a heeling arm, a batch where some runs capsize and the others go on."""
+    from rollkit.dynamics.hull import HullSimulator, RegularWave
+
+    _needs_hull_loop()
+    sim = HullSimulator(c11, "6dof", radiation_model=rad_c11, capsize_angle_rad=math.radians(25), heel_arm_m=0.2)
+    fast, ref = _hull_both(sim, RegularWave(8.0, 150.0, heading_rad=1.4), duration_s=120.0,
+                           roll0_rad=np.radians([24.5, 2.0, -10.0]))
+    _assert_same_trajectory(fast, ref)
+    assert ref["capsized"].values.any()
+
+
+@pytest.mark.slow
+def test_hull_compiled_loop_falls_back_and_reports_progress(c11, rad_c11):
+    """A damper the compiled loop cannot take (a non-uniform table) runs the Python loop; progress is the same."""
+    from rollkit.dynamics.hull import HullSimulator, RegularWave
+
+    _needs_hull_loop()
+    sim = HullSimulator(c11, "3dof", radiation_model=rad_c11)
+    table = table_roll_damping(np.radians([0.0, 10.0, 30.0]), np.array([1e-3, 2e-3, 2.5e-3]), 0.27, 3.1e9, label="t")
+    fast, ref = _hull_both(sim, RegularWave(6.0, 262.0), duration_s=60.0, roll0_rad=np.radians([5.0, 9.0]),
+                           roll_damping=[table, _ikeda(0.3)])
+    _assert_same_trajectory(fast, ref)
+    calls = {}
+    for compiled in (True, False):
+        sim.compiled = compiled
+        seen = []
+        sim.simulate(None, duration_s=90.0, roll0_rad=0.1, analyse=False, progress=lambda s, n: seen.append((s, n)))
+        calls[compiled] = seen
+    sim.compiled = True
+    assert calls[True] == calls[False] and len(calls[True]) > 2
+
+
+@pytest.mark.slow
+def test_hull_compiled_loop_hands_a_blow_up_to_the_python_loop(c11, rad_c11, monkeypatch):
+    """A step that blows up is not taken by the compiled loop: the Python loop takes it and raises the same error."""
+    from rollkit.dynamics import steps
+    from rollkit.dynamics.hull import HullSimulator, RegularWave
+
+    _needs_hull_loop()
+    monkeypatch.setattr(steps, "check_step", lambda *a, **k: None)   # let a step beyond the limit through
+    sim = HullSimulator(c11, "3dof", radiation_model=rad_c11)
+    stiff = ViscousRollDamping("polynomial", 1.3 * float(c11.roll_inertia_kg_m2), 3.0, 0.0, 0.0)
+    messages = []
+    for compiled in (True, False):
+        sim.compiled = compiled
+        with pytest.raises(steps.NumericalBlowUp) as info:
+            sim.simulate(RegularWave(6.0, 262.0), duration_s=300.0, dt_s=1.0, roll0_rad=np.radians([5.0, 10.0]),
+                         roll_damping=[stiff, ViscousRollDamping()], analyse=False)
+        messages.append(str(info.value))
+    sim.compiled = True
+    assert messages[0] == messages[1]

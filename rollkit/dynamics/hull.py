@@ -68,7 +68,7 @@ from rollkit import RollkitWarning
 from rollkit.core.odeint import rk4_step
 from rollkit.core.units import annotate
 from rollkit.dynamics import gz_loop, steps
-from rollkit.hydrodynamics.retardation import RadiationModel
+from rollkit.hydrodynamics.retardation import RadiationMemory, RadiationModel
 from rollkit.hydrostatics.pressure import HullPressure, ship_station_wave, station_wave
 from rollkit.damping.roll import RollDampingBatch, ViscousRollDamping
 from rollkit.ship import Ship
@@ -88,6 +88,8 @@ STATION_DAMPING_RATIO = 0.05
 #: default steps per encounter period and per natural roll period (the finer wins), and the cap [s]
 STEPS_PER_PERIOD = 60
 MAX_DT_S = 0.25
+#: steps per call of the compiled hull loop (:mod:`rollkit.dynamics.hull_loop`; ``progress`` is called between calls)
+_BLOCK_STEPS = 200
 
 
 @dataclass(frozen=True)
@@ -223,6 +225,9 @@ class HullSimulator:
         self.heel_eq = self._static_heel()
         self._diffraction_cache: dict[tuple, np.ndarray] = {}
         self.ramp_s = 0.0
+        #: step with the compiled loop (:mod:`rollkit.dynamics.hull_loop`) when numba is present and the
+        #: run is representable (False: the Python reference loop)
+        self.compiled = True
 
     # ------------------------------------------------------------------ pieces
     def _equilibrium(self) -> tuple[float, float]:
@@ -350,6 +355,12 @@ class HullSimulator:
                  progress: Callable[[int, int], None] | None = None, analyse: bool = True,
                  ramp_s: float | None = None) -> xr.Dataset:
         """Integrate a batch of runs (initial states, and optionally one wave or damping per run).
+
+        The steps run in blocks in the compiled loop (:func:`rollkit.dynamics.hull_loop.hull_block`)
+        when numba is present, :attr:`compiled` is on and the dampers are representable
+        (:meth:`RollDampingBatch.compiled_parameters`); otherwise, and from a step the compiled
+        loop hands back (one that fails a check, so that the error raised is the Python loop's),
+        in the Python loop. The two agree to round-off.
 
         Parameters
         ----------
@@ -479,7 +490,37 @@ class HullSimulator:
         roll_i = int(np.flatnonzero(act == 3)[0])
         monitor = steps.BlowUpMonitor(nb, act.size, dt, [DOFS6[i] for i in act], self.capsize_angle)
         mu_prev = None
-        for step in range(n_steps):
+        start, dead_after = 0, None
+        compiled = self._compiled_loop_arguments(memory, damper, rows, act, BaT, CaT, MinvT, fd_re, fd_im,
+                                                 diffracting, we_run)
+        if compiled is not None:   # the same loop in machine code, in blocks (rollkit.dynamics.hull_loop)
+            from rollkit.dynamics import hull_loop
+
+            consts, wave_args, params = compiled
+            mu_buf, have_prev = np.zeros((nb, 6)), np.zeros(1, np.bool_)
+            while start < n_steps:
+                end = min(n_steps, start + _BLOCK_STEPS)
+                reached, status = hull_loop.hull_block(start, end, dt, act, roll_i, qa, va, traj, stride, alive,
+                                                       capsized, capsize_t, monitor, consts, wave_args, params,
+                                                       memory, mu_buf, have_prev)
+                if progress is not None:
+                    for step in range(start + (-start) % 100, reached, 100):
+                        progress(step, n_steps)
+                start = reached
+                if status == hull_loop.ALL_DEAD:
+                    dead_after = reached - 1
+                    break
+                if status == hull_loop.HANDBACK:   # the Python loop takes this step (and raises its error)
+                    break
+            mu_prev = mu_buf.copy() if have_prev[0] else None
+        if dead_after is not None:
+            start = n_steps
+            k = (dead_after + 1) // stride
+            if (dead_after + 1) % stride and k + 1 < n_out:  # the crossing state: held from the next sample on
+                k += 1
+                traj[k, :, act] = qa.T
+            traj[k + 1:] = traj[k]
+        for step in range(start, n_steps):
             t = step * dt
             mu = mu_half = mu_end = None
             if memory is not None:
@@ -543,6 +584,55 @@ class HullSimulator:
                               per_run={"wave_height": [w.height_m if w is not None else 0.0 for w in run_waves],
                                        "wave_length": [w.length_m if w is not None else np.nan for w in run_waves],
                                        "heading": [w.heading_rad if w is not None else np.nan for w in run_waves]})
+
+    def _compiled_loop_arguments(self, memory, damper, rows, act, BaT, CaT, MinvT, fd_re, fd_im, diffracting,
+                                 we_run) -> tuple | None:
+        """The arguments of :func:`rollkit.dynamics.hull_loop.hull_block` for this run, or None (the Python loop).
+
+        None when :attr:`compiled` is off, numba is absent, a subclass overrides the forces of a
+        stage (:meth:`_hydro`, :meth:`_ramp`, the pressure's ``forces_array``, the memory's
+        ``force``), the pressure kernel is not the lean one
+        (``pressure._FAST``, ``pressure._LEAN``, a hull with a draught), a damper is not
+        representable (:meth:`RollDampingBatch.compiled_parameters`), or the memory needs the
+        displacement at rest (the Python loop raises that error).
+        """
+        from rollkit.dynamics import hull_loop
+        from rollkit.hydrostatics import pressure as _pr
+
+        if not (getattr(self, "compiled", True) and hull_loop.available() and _pr._FAST and _pr._LEAN
+                and self.pressure.draft is not None):
+            return None
+        if (type(self)._hydro is not HullSimulator._hydro or type(self)._ramp is not HullSimulator._ramp
+                or "_hydro" in self.__dict__ or "_ramp" in self.__dict__
+                or type(self.pressure).forces_array is not HullPressure.forces_array):
+            return None
+        if memory is not None and type(memory).force is not RadiationMemory.force:
+            return None
+        if memory is not None and memory._uses_displacement and not self.speed > 0:
+            return None
+        params = damper.compiled_parameters()
+        if params is None:
+            return None
+        p = self.pressure
+        nb = fd_re.shape[0]
+        waving = rows is not None
+        use_exp = self.smith and waving
+        flags = ((_pr._USE_EXP | (_pr._NONE if self.stretching == "none" else 0)) if use_exp else 0) | _pr._TILT
+        if waving:
+            flags |= _pr._SURGE | _pr._WAVY
+            wave_args = (True, rows["amplitude"], rows["kc"], rows["ks"], rows["omega_e"], rows["phase"],
+                         rows["k"] if use_exp else np.zeros(nb))
+        else:
+            z = np.zeros(nb)
+            wave_args = (False, z, z, z, z, z, z)
+        wave_args = tuple(np.ascontiguousarray(a, dtype=float) if isinstance(a, np.ndarray) else a
+                          for a in wave_args)
+        wave_args += (bool(diffracting), fd_re, fd_im, np.ascontiguousarray(we_run, dtype=float))
+        consts = (float(self.heave_eq), float(self.pitch_eq), float(self.heel_eq), float(self.heel_arm),
+                  float(self.mass * p.g), BaT, CaT, MinvT, np.ascontiguousarray(self.dx_st, dtype=float),
+                  np.ascontiguousarray(self.arm_st, dtype=float), float(self.ramp_s), int(flags), p._lean_geom,
+                  p._lean_stn, p._lean_cst, _pr._LEAN_TAB)
+        return consts, wave_args, params
 
     def station_keeping(self, added_mass: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Soft linear springs and dampers on surge, sway and yaw, (B, C) 6x6 [SI].

@@ -1,0 +1,345 @@
+"""The ``3dof`` and ``6dof`` rungs' step loop, compiled (numba): a block of steps in one call.
+
+:meth:`rollkit.dynamics.hull.HullSimulator.simulate` steps its batch with NumPy calls (about
+90 µs of Python per RK4 stage around a ~55 µs pressure kernel). :func:`hull_block` runs the
+same step — the radiation memory pushed and convolved from its ring buffer
+(:class:`rollkit.hydrodynamics.retardation.RadiationMemory`: the velocity, plus the
+displacement at speed; μ extrapolated with the previous step's to t + dt/2 and t + dt), the
+four stages of :func:`rollkit.core.odeint.rk4_step` in their order, each with the station wave
+(:func:`rollkit.hydrostatics.pressure._ship_wave_py`), the lean pressure kernel
+(:func:`rollkit.hydrostatics.pressure._lean_py`), weight, heeling-arm moment, diffraction, the
+viscous roll damping (:func:`rollkit.dynamics.gz_loop._damping`), the constant damping and
+stiffness and the memory force, then the checks of
+:class:`rollkit.dynamics.steps.BlowUpMonitor` and the capsize freeze — for the steps of one
+block, writing the output buffer every ``stride`` steps.
+
+Nothing is raised here: a step that would fail (a non-finite force, state or memory sample, a
+sawtooth, a capsize in one jump) is undone (memory buffer, pointer and μ of the previous step
+restored, the monitor's counters untouched) and reported, and the caller steps on from it with
+the Python loop, which raises its error. The Python loop stays the reference (tests compare
+the two) and is used without numba (``ROLLKIT_NO_NUMBA=1``).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+
+import numpy as np
+
+__all__ = ["available", "hull_block", "DONE", "ALL_DEAD", "HANDBACK"]
+
+#: :func:`hull_block` status: the block's steps were taken; every run is dead after the returned
+#: step count; the step returned was not taken (the Python loop takes it and raises)
+DONE, ALL_DEAD, HANDBACK = 0, 1, 2
+
+
+def _ramp(t, ramp_s):  # pragma: no cover - compiled
+    if t >= ramp_s or ramp_s <= 0.0:
+        return 1.0
+    return 0.5 * (1.0 - math.cos(math.pi * t / ramp_s))
+
+
+def _accel(t, qs, vs, mu, use_mu, acc, act, w, c, wv, dm):  # pragma: no cover - compiled
+    """Accelerations of the active dofs at stage time ``t``; False when the pressure force is not finite."""
+    qf, vf, heave, roll, pitch, surge, sway, yaw, ampt, zeta, zx, out5, F = w
+    (heave_eq, pitch_eq, heel_eq, heel_arm, mg, BaT, CaT, MinvT, dx_st, arm_st, ramp_s, flags, geom, stn, cst,
+     tab) = c
+    waving, amp, kc, ks, we_w, phase, kvec, diffracting, fd_re, fd_im, we_run = wv
+    kind, inertia, nu, alpha, beta, omega, a0, da, n, a_last, offset, flat, last, slope = dm
+    nb = qs.shape[0]
+    na = act.size
+    for b in range(nb):
+        for i in range(6):
+            qf[b, i] = 0.0
+            vf[b, i] = 0.0
+        for j in range(na):
+            qf[b, act[j]] = qs[b, j]
+            vf[b, act[j]] = vs[b, j]
+        heave[b] = qf[b, 2] + heave_eq
+        roll[b] = qf[b, 3]
+        pitch[b] = qf[b, 4] + pitch_eq
+        surge[b] = qf[b, 0]
+        sway[b] = qf[b, 1]
+        yaw[b] = qf[b, 5]
+    r = _ramp(t, ramp_s)
+    if waving:
+        for b in range(nb):
+            ampt[b] = amp[b] * r
+        _ship_wave(surge, sway, yaw, dx_st, arm_st, t, ampt, kc, ks, we_w, phase, zeta, zx)
+    total = _lean(geom, stn, cst, tab, heave, roll, pitch, zeta, zx, kvec, flags, out5)
+    if not math.isfinite(total):
+        return False
+    for b in range(nb):
+        F[0] = out5[0, b]
+        F[1] = 0.0
+        F[2] = out5[1, b] - mg
+        F[3] = out5[2, b]
+        F[4] = out5[3, b]
+        F[5] = out5[4, b]
+        if heel_arm != 0.0:
+            F[3] += heel_arm * math.cos(roll[b]) * out5[1, b]
+        if diffracting:
+            cw = math.cos(we_run[b] * t)
+            sw = math.sin(we_run[b] * t)
+            for i in range(6):
+                F[i] += r * (fd_re[b, i] * cw + fd_im[b, i] * sw)
+        F[3] -= _damping(b, qf[b, 3] - heel_eq, vf[b, 3], kind, inertia, nu, alpha, beta, omega, a0, da, n,
+                         a_last, offset, flat, last, slope)
+        for j in range(na):
+            sb = 0.0
+            sc = 0.0
+            for k in range(na):
+                sb += vs[b, k] * BaT[k, j]
+                sc += qs[b, k] * CaT[k, j]
+            fa = F[act[j]] - sb
+            fa -= sc
+            if use_mu:
+                fa -= mu[b, act[j]]
+            F[6 + j] = fa
+        for j in range(na):
+            s = 0.0
+            for k in range(na):
+                s += F[6 + k] * MinvT[k, j]
+            acc[b, j] = s
+    return True
+
+
+def _block_py(s0, s1, dt, act, roll_i, qa, va, traj, stride, alive, capsized, capsize_t, mon_d, mon_count,
+              saw_steps, saw_floor, capsize, c, wv, dm, use_mem, buf, ptr, cols, w2, uses_disp, mu_prev,
+              have_prev):  # pragma: no cover - compiled
+    nb, na = qa.shape
+    ns = c[8].size
+    w = (np.zeros((nb, 6)), np.zeros((nb, 6)), np.empty(nb), np.empty(nb), np.empty(nb), np.empty(nb),
+         np.empty(nb), np.empty(nb), np.empty(nb), np.zeros((nb, ns)), np.zeros((nb, ns)), np.empty((5, nb)),
+         np.empty(6 + na))
+    n = buf.shape[0] // 2
+    nc = cols.size
+    mu = np.zeros((nb, 6))
+    mu_h = np.zeros((nb, 6))
+    mu_e = np.zeros((nb, 6))
+    mu_save = np.zeros((nb, 6))
+    sample = np.empty((nc, nb))
+    old_a = np.empty((nc, nb))
+    old_b = np.empty((nc, nb))
+    a1, a2, a3, a4 = np.empty((nb, na)), np.empty((nb, na)), np.empty((nb, na)), np.empty((nb, na))
+    x2, v2, x3, v3, x4, v4 = (np.empty((nb, na)), np.empty((nb, na)), np.empty((nb, na)), np.empty((nb, na)),
+                              np.empty((nb, na)), np.empty((nb, na)))
+    qn, vn = np.empty((nb, na)), np.empty((nb, na))
+    nd = np.empty((nb, na))
+    ncount = np.empty((nb, na), np.int64)
+    newly = np.zeros(nb, np.bool_)
+    h2, h6 = 0.5 * dt, dt / 6.0
+    for step in range(s0, s1):
+        t = step * dt
+        p = ptr[0]
+        if use_mem:
+            ok = True
+            for ci in range(nc):
+                col = cols[ci]
+                for b in range(nb):
+                    val = 0.0
+                    for j in range(na):
+                        if col < 6 and act[j] == col:
+                            val = va[b, j]
+                        elif col >= 6 and uses_disp and act[j] == col - 6:
+                            val = qa[b, j]
+                    sample[ci, b] = val
+                    if not math.isfinite(val):
+                        ok = False
+            if not ok:
+                return step, HANDBACK
+            p = p - 1
+            if p < 0:
+                p += n
+            for ci in range(nc):
+                for b in range(nb):
+                    old_a[ci, b] = buf[p, ci, b]
+                    old_b[ci, b] = buf[p + n, ci, b]
+                    buf[p, ci, b] = sample[ci, b]
+                    buf[p + n, ci, b] = sample[ci, b]
+            for b in range(nb):
+                for i in range(6):
+                    mu[b, i] = 0.0
+            for lag in range(n):
+                for ci in range(nc):
+                    for b in range(nb):
+                        val = buf[p + lag, ci, b]
+                        for i in range(6):
+                            mu[b, i] += w2[i, lag * nc + ci] * val
+            for b in range(nb):
+                for i in range(6):
+                    d = mu[b, i] - mu_prev[b, i] if have_prev[0] else 0.0
+                    mu_h[b, i] = mu[b, i] + 0.5 * d
+                    mu_e[b, i] = mu[b, i] + d
+        ok = _accel(t, qa, va, mu, use_mem, a1, act, w, c, wv, dm)
+        if ok:
+            for b in range(nb):
+                for j in range(na):
+                    x2[b, j] = qa[b, j] + h2 * va[b, j]
+                    v2[b, j] = va[b, j] + h2 * a1[b, j]
+            ok = _accel(t + h2, x2, v2, mu_h, use_mem, a2, act, w, c, wv, dm)
+        if ok:
+            for b in range(nb):
+                for j in range(na):
+                    x3[b, j] = qa[b, j] + h2 * v2[b, j]
+                    v3[b, j] = va[b, j] + h2 * a2[b, j]
+            ok = _accel(t + h2, x3, v3, mu_h, use_mem, a3, act, w, c, wv, dm)
+        if ok:
+            for b in range(nb):
+                for j in range(na):
+                    x4[b, j] = qa[b, j] + dt * v3[b, j]
+                    v4[b, j] = va[b, j] + dt * a3[b, j]
+            ok = _accel(t + dt, x4, v4, mu_e, use_mem, a4, act, w, c, wv, dm)
+        any_new = False
+        if ok:
+            for b in range(nb):
+                fin = True
+                for j in range(na):
+                    qn[b, j] = qa[b, j] + h6 * (va[b, j] + 2.0 * (v2[b, j] + v3[b, j]) + v4[b, j])
+                    vn[b, j] = va[b, j] + h6 * (a1[b, j] + 2.0 * (a2[b, j] + a3[b, j]) + a4[b, j])
+                    if not math.isfinite(qn[b, j]):
+                        fin = False
+                if alive[b] and not fin:
+                    ok = False
+            # BlowUpMonitor.step: the growing sawtooth
+            for b in range(nb):
+                for j in range(na):
+                    d = qn[b, j] - qa[b, j]
+                    growing = (d * mon_d[b, j] < 0.0) and (abs(d) > abs(mon_d[b, j])) and (abs(d) > saw_floor)
+                    ncount[b, j] = mon_count[b, j] + 1 if growing else 0
+                    nd[b, j] = d
+                    if ncount[b, j] >= saw_steps and alive[b]:
+                        ok = False
+            # BlowUpMonitor.capsize: a capsize in one jump, or while a dof grows as a sawtooth
+            for b in range(nb):
+                newly[b] = alive[b] and abs(qn[b, roll_i]) >= capsize
+                if newly[b]:
+                    any_new = True
+                    if abs(qn[b, roll_i] - qa[b, roll_i]) > capsize:
+                        ok = False
+                    for j in range(na):
+                        if ncount[b, j] >= 3:
+                            ok = False
+        if not ok:   # undo the step's memory sample: the Python loop takes this step again
+            if use_mem:
+                for ci in range(nc):
+                    for b in range(nb):
+                        buf[p, ci, b] = old_a[ci, b]
+                        buf[p + n, ci, b] = old_b[ci, b]
+            return step, HANDBACK
+        # commit
+        if use_mem:
+            ptr[0] = p
+            for b in range(nb):
+                for i in range(6):
+                    mu_prev[b, i] = mu[b, i]
+            have_prev[0] = True
+        for b in range(nb):
+            for j in range(na):
+                mon_d[b, j] = nd[b, j]
+                mon_count[b, j] = ncount[b, j]
+        n_alive = 0
+        for b in range(nb):
+            if newly[b]:
+                capsized[b] = True
+                capsize_t[b] = t + dt
+                alive[b] = False
+                for j in range(na):
+                    if not math.isfinite(qn[b, j]):
+                        qn[b, j] = qa[b, j]
+                    vn[b, j] = 0.0
+            elif not alive[b]:
+                for j in range(na):
+                    qn[b, j] = qa[b, j]
+                    vn[b, j] = 0.0
+            if alive[b]:
+                n_alive += 1
+            for j in range(na):
+                qa[b, j] = qn[b, j]
+                va[b, j] = vn[b, j]
+        if (step + 1) % stride == 0:
+            k = (step + 1) // stride
+            for b in range(nb):
+                for j in range(na):
+                    traj[k, b, act[j]] = qa[b, j]
+        if n_alive == 0:
+            return step + 1, ALL_DEAD
+    return s1, DONE
+
+
+def _compile():
+    if os.environ.get("ROLLKIT_NO_NUMBA", "").strip().lower() in ("1", "true", "yes", "on"):
+        return None
+    try:
+        import numba
+    except ImportError:
+        return None
+    from rollkit.dynamics import gz_loop
+    from rollkit.hydrostatics import pressure
+
+    if pressure._lean is None or pressure._ship_wave is None or not gz_loop.available():
+        return None
+    g = globals()
+    g["_lean"] = pressure._lean
+    g["_ship_wave"] = pressure._ship_wave
+    g["_damping"] = gz_loop._damping
+    jit = numba.njit(cache=True, nogil=True)
+    g["_ramp"] = jit(_ramp)
+    g["_accel"] = jit(_accel)
+    return jit(_block_py)
+
+
+_BLOCK = _compile()
+
+
+def available() -> bool:
+    """Whether the compiled loop is in use (numba present and not switched off)."""
+    return _BLOCK is not None
+
+
+def hull_block(s0: int, s1: int, dt: float, act: np.ndarray, roll_i: int, qa: np.ndarray, va: np.ndarray,
+               traj: np.ndarray, stride: int, alive: np.ndarray, capsized: np.ndarray, capsize_t: np.ndarray,
+               monitor, consts: tuple, wave: tuple, damping: dict, memory, mu_prev: np.ndarray,
+               have_prev: np.ndarray) -> tuple[int, int]:
+    """Take steps ``s0 .. s1 - 1`` of :meth:`HullSimulator.simulate`'s loop in machine code, in place.
+
+    ``qa, va`` (batch, n_active) are the states at step ``s0`` and are left at the returned
+    step; ``traj`` (n_out, batch, 6), ``alive``, ``capsized``, ``capsize_t``, the monitor's
+    ``_d`` and ``_count``, the memory's ``_buf`` and ``_p`` (``memory`` None: constant
+    radiation), ``mu_prev`` (batch, 6) and ``have_prev`` (1,) bool are updated as the Python
+    loop updates them. ``consts`` is ``(heave_eq, pitch_eq, heel_eq, heel_arm, m g, BaT, CaT,
+    MinvT, dx_st, arm_st, ramp_s, flags, geom, stn, cst, tab)`` (the last four the lean pressure
+    kernel's), ``wave`` ``(waving, amplitude, kc, ks, omega_e, phase, k, diffracting, fd_re,
+    fd_im, omega_e per run)`` and ``damping`` :meth:`RollDampingBatch.compiled_parameters`.
+
+    Returns
+    -------
+    (step, status)
+        :data:`DONE` (``step = s1``), :data:`ALL_DEAD` (every run capsized; ``step`` steps taken)
+        or :data:`HANDBACK` (step ``step`` not taken: it fails, and the Python loop takes it).
+    """
+    if _BLOCK is None:
+        raise RuntimeError("hull_block: numba is not available (use the Python loop)")
+    from rollkit.dynamics import steps
+
+    d = damping
+    dm = (d["kind"], d["inertia"], d["nu"], d["alpha"], d["beta"], d["omega"], d["a0"], d["da"], d["n"],
+          d["a_last"], d["offset"], d["flat"], d["last"], d["slope"])
+    if memory is not None:
+        ptr = np.array([memory._p], np.int64)
+        buf, cols, w2, uses = memory._buf, memory._cols.astype(np.int64), memory._w2, memory._uses_displacement
+    else:
+        ptr = np.zeros(1, np.int64)
+        buf, cols, w2, uses = np.zeros((2, 1, qa.shape[0])), np.zeros(1, np.int64), np.zeros((6, 1)), False
+    if not (monitor._d.flags.c_contiguous and monitor._d.dtype == np.float64):
+        monitor._d = np.ascontiguousarray(monitor._d, dtype=float)
+    if not (monitor._count.flags.c_contiguous and monitor._count.dtype == np.int64):
+        monitor._count = np.ascontiguousarray(monitor._count, dtype=np.int64)
+    step, status = _BLOCK(int(s0), int(s1), float(dt), act, int(roll_i), qa, va, traj, int(stride), alive,
+                          capsized, capsize_t, monitor._d, monitor._count, int(steps.SAWTOOTH_STEPS),
+                          float(steps.SAWTOOTH_FLOOR), float(monitor.capsize_rad), consts, wave, dm,
+                          memory is not None, buf, ptr, cols, w2, bool(uses), mu_prev, have_prev)
+    if memory is not None:
+        memory._p = int(ptr[0])
+    return int(step), int(status)
