@@ -14,7 +14,7 @@ Usage (from the repository root)::
     python scripts/table2_inference.py --menu physical --repredict decay   # stored folds, more dampings
 
 ``--predict decay`` without ``--decay-coefficients`` takes the decay damping from synthetic decays
-at each fold ship's own calm period (:func:`rollkit.analysis.inference.synthetic_decay_coefficients`).
+at each fold ship's own calm period (:func:`rollkit.lab.decay.synthetic_decay_coefficients`).
 """
 
 from __future__ import annotations
@@ -34,6 +34,7 @@ def main(argv: list[str] | None = None) -> int:
     from rollkit.analysis.inference import FULL, PHYSICAL, leave_one_out
     from rollkit.analysis.table2 import read_table2
     from rollkit.core.io import write_netcdf
+    from rollkit.lab.decay import synthetic_decay_coefficients
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--menu", choices=("physical", "full"), default="physical")
@@ -67,7 +68,7 @@ def main(argv: list[str] | None = None) -> int:
 
         path = OUT / f"loo_{a.menu}_{tag}.nc"
         ds = predict_folds(xr.load_dataset(path), a.ship, read_table2(), a.repredict.split(","), coefficients=pcoef,
-                           duration_s=a.duration_s)
+                           duration_s=a.duration_s, decay_source=synthetic_decay_coefficients)
         write_netcdf(ds, path)
         print(ds[["predicted", "error", "rolls", "compared_branch"]].to_dataframe())
         return 0
@@ -75,7 +76,8 @@ def main(argv: list[str] | None = None) -> int:
         ds = leave_one_out(a.ship, read_table2(), candidates=menu,
                            roll_damping="ikeda" if coef is None else "coefficients", coefficients=coef,
                            predict_damping=a.predict.split(","), predict_coefficients=pcoef,
-                           duration_s=a.duration_s, ship_dir=tmp, progress=lambda m: print(m, flush=True))
+                           duration_s=a.duration_s, ship_dir=tmp, progress=lambda m: print(m, flush=True),
+                           decay_source=synthetic_decay_coefficients)
         ds.attrs["inference_damping"] = {"ikeda": "ikeda", "decay": "decay: the fit of data/c11/decay/c11_0kn_run*.csv "
                                          "(SYNTHETIC, T44 22.78 s)"}.get(tag, f"coefficient file {a.damping}")
         ds.attrs["ship"] = str(Path(a.ship).relative_to(ROOT)) if Path(a.ship).is_relative_to(ROOT) else a.ship

@@ -126,7 +126,7 @@ def test_cli_diagnose_on_the_hull(setup, tmp_path, shared_cache_dir):
 def test_form_candidates_reach_every_rung_and_share_the_gz_tables(setup):
     import numpy as np
 
-    from rollkit.geometry.transforms import ship_with_form
+    from rollkit.ship import ship_with_form
 
     ship, rad, tank, plan = setup
     model = hd.HullModel(ship, rad, roll_damping="ikeda", gz=tank.base_simulator)

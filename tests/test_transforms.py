@@ -8,10 +8,9 @@ import numpy as np
 import pytest
 
 from rollkit.geometry.hull import Hull, box_barge
-from rollkit.geometry.transforms import (BILGE_LIMIT, bilge_hull, bilge_radius_m, draft_for_volume, flare_hull,
-                                         ship_with_form)
+from rollkit.geometry.transforms import BILGE_LIMIT, bilge_hull, bilge_radius_m, flare_hull
 from rollkit.hydrostatics.static import calm_water_gz, upright_hydrostatics
-from rollkit.ship import Ship
+from rollkit.ship import Ship, draft_for_volume, ship_with_form
 
 T = 6.0   # draught of the hand-made hulls [m]
 

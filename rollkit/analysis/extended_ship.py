@@ -8,7 +8,7 @@ analyst's ship file; this module writes the extended model as a new ship file th
   ``gm_m`` check moves by −ΔKG), ``kxx`` (``kxx_rel``: ``k_xx × (1 + kxx_rel)``) into ``kxx_m``,
   ``static_heel`` (the heeling arm ``y_G``) into ``tcg_m`` (:mod:`rollkit.ship`);
 - **the hull's form** — ``flare`` (``flare_factor``) and ``bilge`` (``bilge_fullness``),
-  :func:`rollkit.geometry.transforms.ship_with_form` — into a new offsets file written beside
+  :func:`rollkit.ship.ship_with_form` — into a new offsets file written beside
   the new ship file (``<name>_offsets.csv``), which its ``hull`` field names; a bilge change also
   moves ``draft_m`` (the same displacement) and ``kg_m`` (the same upright GM);
 - **changes of the restoring in waves without a ship meaning** — ``gz_shape`` (``hardening``),
@@ -130,7 +130,7 @@ def write_extended_ship(ship_path: str | os.PathLike, cause: str, parameters: di
     bilge = float(parameters.get("bilge_fullness", 0.0))
     offsets_out = None
     if flare != 1.0 or bilge != 0.0:
-        from rollkit.geometry.transforms import ship_with_form
+        from rollkit.ship import ship_with_form
 
         formed = ship_with_form(ship, flare=flare, bilge=bilge)
         offsets_out = out.with_name(out.stem + "_offsets.csv")

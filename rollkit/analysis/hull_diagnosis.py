@@ -615,7 +615,7 @@ class HullModel:
     def variant_ship(self, kg_m: float = 0.0, kxx_rel: float = 0.0, flare: float = 1.0, bilge: float = 0.0) -> Ship:
         """The ship file with KG raised by ``kg_m`` [m], k_xx scaled by ``1 + kxx_rel`` and its form changed.
 
-        ``flare``, ``bilge``: :func:`rollkit.geometry.transforms.ship_with_form` (the flare above
+        ``flare``, ``bilge``: :func:`rollkit.ship.ship_with_form` (the flare above
         the calm waterline scaled, the bilge fuller or slacker at the same displacement and GM;
         built once per form, :meth:`form_ship`). ``kg_m`` is then added to the form's KG.
         """

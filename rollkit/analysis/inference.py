@@ -33,7 +33,7 @@ import numpy as np
 import xarray as xr
 
 __all__ = ["FULL", "PHYSICAL", "PHYSICAL_RANGES", "branch_prediction", "in_physical_ranges", "leave_one_out",
-           "predict_folds", "predict_table", "synthetic_decay_coefficients"]
+           "predict_folds", "predict_table"]
 
 #: The ranges an inferred C11 must respect to be a ship one could build (data/README.md says where
 #: each stands): dry roll radius over the beam — the 2008 IS Code's weather-criterion C gives the
@@ -66,7 +66,8 @@ def leave_one_out(ship_path: str | Path, table: xr.Dataset, *, candidates: Seque
                   roll_damping: str = "ikeda", coefficients: dict | None = None,
                   predict_damping: Sequence[str] = ("ikeda",), predict_coefficients: dict | None = None,
                   duration_s: float = 1200.0, model=None, radiation=None, folds: Sequence[str] | None = None,
-                  ship_dir: str | Path | None = None, progress: Callable[[str], None] | None = None) -> xr.Dataset:
+                  ship_dir: str | Path | None = None, progress: Callable[[str], None] | None = None,
+                  decay_source: Callable | None = None) -> xr.Dataset:
     """Leave-one-out inference of the ship from measured amplitudes (module docstring).
 
     Parameters
@@ -83,13 +84,18 @@ def leave_one_out(ship_path: str | Path, table: xr.Dataset, *, candidates: Seque
     predict_damping : sequence of {"ikeda", "blended", "decay", "coefficients"}
         The dampings each held-out test is simulated with on the fold's ship (``coefficients``
         takes ``predict_coefficients``; so does ``decay`` when they are given, else
-        :func:`synthetic_decay_coefficients` of the fold's ship: decays at its own period).
+        ``decay_source(fold_ship, radiation)``, e.g.
+        :func:`rollkit.lab.decay.synthetic_decay_coefficients`: synthetic decays at the fold
+        ship's own period).
     duration_s : float
         Simulated length of every run [s].
     model : rollkit.analysis.hull_diagnosis.HullModel, optional
         Shared across folds (its GZ tables are computed once); built when absent.
     folds : sequence of str, optional
         The tests to hold out (default all, then ``"all"``: the fit on every test).
+    decay_source : callable, optional
+        ``(ship, radiation) -> coefficients`` of the ``decay`` damping of a fold's ship (needed for
+        ``predict_damping`` ``decay`` without ``predict_coefficients``).
     ship_dir : path-like, optional
         Where the folds' ship files are written (default a temporary folder, removed).
 
@@ -148,7 +154,7 @@ def leave_one_out(ship_path: str | Path, table: xr.Dataset, *, candidates: Seque
                 for kind in predict_damping:
                     coef = predict_coefficients if kind in ("decay", "coefficients") else None
                     if kind == "decay" and coef is None:
-                        coef = synthetic_decay_coefficients(fold_ship, rad)
+                        coef = _decay_of(decay_source, fold_ship, rad)
                     row["pred"][kind] = branch_prediction(fold_ship, waves[j], float(measured[j]), roll_damping=kind,
                                                           coefficients=coef, radiation_model=rad,
                                                           duration_s=duration_s, capsize_angle_rad=model.capsize)
@@ -195,27 +201,6 @@ def in_physical_ranges(ship_path: str | Path, base_ship_path: str | Path) -> dic
                                                                                   ship.lpp_m))
     out["gm_change_m"] = float(ship.gm_m) - float(base.gm_m)
     return {k: (v, PHYSICAL_RANGES[k][0] - 1e-9 <= v <= PHYSICAL_RANGES[k][1] + 1e-9) for k, v in out.items()}
-
-
-def synthetic_decay_coefficients(ship, radiation_model, *, seed: int = 2024) -> dict[str, float]:
-    """Decay-damping coefficients of a ship from synthetic decays at its own calm roll period.
-
-    The committed decay records (``data/c11/decay``, SYNTHETIC) are at T44 = 22.78 s, the
-    committed ship's period; a ship inferred with another k_xx rolls with another period, so its
-    decays are regenerated there — :func:`rollkit.lab.decay.c11_decay_cases` at the gz rung's
-    calm period of that ship, the same damping curve ``ν_e(A)`` (Fig. 2's span kept), the 0 kn
-    set — and fitted as notebook 01 fits the committed ones (:func:`rollkit.analysis.decay.fit_decay`,
-    linear + quadratic + cubic). Returns the ``coefficients`` of the ``decay`` damping
-    (:func:`rollkit.analysis.table2.decay_coefficients`).
-    """
-    from rollkit.analysis.decay import fit_decay
-    from rollkit.analysis.table2 import decay_coefficients
-    from rollkit.dynamics.hull import GZSimulator
-    from rollkit.lab.decay import c11_decay_cases
-
-    omega = GZSimulator(ship, radiation_model=radiation_model).roll_frequency(None)
-    case = c11_decay_cases(seed, period_s=2.0 * math.pi / omega)[0.0]
-    return decay_coefficients(fit_decay(case.records(), ode=False))
 
 
 def _table_runs(table: xr.Dataset) -> tuple[list[str], list, np.ndarray, np.ndarray]:
@@ -321,14 +306,22 @@ def predict_table(ship_path: str | Path, table: xr.Dataset, *, dampings: Sequenc
     return ds
 
 
+def _decay_of(source: Callable | None, ship, rad) -> dict:
+    if source is None:
+        raise ValueError("decay damping of a fold's ship: give predict_coefficients or a decay_source (e.g. "
+                         "rollkit.lab.decay.synthetic_decay_coefficients)")
+    return source(ship, rad)
+
+
 def predict_folds(loo: xr.Dataset, ship_path: str | Path, table: xr.Dataset, dampings: Sequence[str], *,
-                  coefficients: dict | None = None, duration_s: float = 1200.0, radiation_model=None) -> xr.Dataset:
+                  coefficients: dict | None = None, duration_s: float = 1200.0, radiation_model=None,
+                  decay_source: Callable | None = None) -> xr.Dataset:
     """Held-out predictions of stored folds with more dampings (the folds' extensions are not refitted).
 
     Each fold's ship is written again from its stored cause and parameters
     (:func:`rollkit.analysis.extended_ship.write_extended_ship`) and its held-out test simulated
-    with every damping in ``dampings`` (``decay`` without ``coefficients``: decays at the fold
-    ship's own period, :func:`synthetic_decay_coefficients`). Returns ``loo`` with those dampings
+    with every damping in ``dampings`` (``decay`` without ``coefficients``: ``decay_source(ship,
+    radiation)``, e.g. :func:`rollkit.lab.decay.synthetic_decay_coefficients`). Returns ``loo`` with those dampings
     added (or replaced) along ``damping``.
     """
     from rollkit.analysis.extended_ship import write_extended_ship
@@ -358,7 +351,7 @@ def predict_folds(loo: xr.Dataset, ship_path: str | Path, table: xr.Dataset, dam
             for d, kind in enumerate(dampings):
                 coef = coefficients if kind in ("decay", "coefficients") else None
                 if kind == "decay" and coef is None:
-                    coef = synthetic_decay_coefficients(ship, rad)
+                    coef = _decay_of(decay_source, ship, rad)
                 p = branch_prediction(ship, waves[j], float(measured[j]), roll_damping=kind, coefficients=coef,
                                       radiation_model=rad, duration_s=duration_s)
                 for k in new:

@@ -26,7 +26,8 @@ def change_text(name: str, value: float, ship=None) -> str:
     if name == "flare_factor":
         return f"flare above the waterline × {value:.2f}"
     if name == "bilge_fullness" and ship is not None:
-        from rollkit.geometry.transforms import bilge_radius_m, ship_with_form
+        from rollkit.geometry.transforms import bilge_radius_m
+        from rollkit.ship import ship_with_form
 
         other = ship_with_form(ship, bilge=value)
         r0 = bilge_radius_m(ship.hull, ship.hull.waterline_height(ship.draft_m, ship.trim_m, ship.lpp_m))

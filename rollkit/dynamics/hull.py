@@ -743,7 +743,7 @@ class GZSimulator:
     def with_form(self, flare: float = 1.0, bilge: float = 0.0) -> "GZSimulator":
         """The same simulator on the ship with its hull's form changed (built once per form, kept on this one).
 
-        :func:`rollkit.geometry.transforms.ship_with_form` (the flare above the calm waterline
+        :func:`rollkit.ship.ship_with_form` (the flare above the calm waterline
         scaled by ``flare``, the bilge fuller or slacker by ``bilge`` at the same displacement and
         GM); the radiation model, Smith effect, table resolution, capsize angle, damping and
         restoring change are this simulator's, the GZ tables the new hull's own. Identity: self.
@@ -755,7 +755,7 @@ class GZSimulator:
         if key not in forms:
             import copy
 
-            from rollkit.geometry.transforms import ship_with_form
+            from rollkit.ship import ship_with_form
 
             other = copy.copy(self)
             other.ship = ship_with_form(self.ship, flare=key[0], bilge=key[1])

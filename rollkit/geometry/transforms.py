@@ -31,19 +31,13 @@ file, not only the C11 reconstruction's.
 
 from __future__ import annotations
 
-import dataclasses
 import math
-from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.optimize import brentq
 
 from rollkit.geometry.hull import Hull
 
-if TYPE_CHECKING:  # pragma: no cover
-    from rollkit.ship import Ship
-
-__all__ = ["BILGE_LIMIT", "FLARE_LIMIT", "bilge_hull", "bilge_radius_m", "draft_for_volume", "flare_hull", "ship_with_form"]
+__all__ = ["BILGE_LIMIT", "FLARE_LIMIT", "bilge_hull", "bilge_radius_m", "flare_hull"]
 
 #: ``|s| < BILGE_LIMIT`` for the bilge fullness
 BILGE_LIMIT = 0.9
@@ -167,7 +161,7 @@ def bilge_hull(hull: Hull, fullness: float, waterline_z: np.ndarray | float, nam
     Returns
     -------
     Hull
-        The displaced volume at the same waterline changes; :func:`ship_with_form` re-floats it.
+        The displaced volume at the same waterline changes; :func:`rollkit.ship.ship_with_form` re-floats it.
     """
     s = float(fullness)
     if not (math.isfinite(s) and abs(s) < BILGE_LIMIT):
@@ -189,54 +183,3 @@ def bilge_hull(hull: Hull, fullness: float, waterline_z: np.ndarray | float, nam
             z = np.maximum.accumulate(z - s * m)   # heights keep rising from keel to deck
         stations.append((x, y, z))
     return Hull.from_stations(name or f"{hull.name} (bilge {s:+g})", stations, source=hull.source)
-
-
-def draft_for_volume(hull: Hull, volume_m3: float, *, trim_m: float = 0.0, lpp_m: float | None = None,
-                     guess_m: float | None = None) -> float:
-    """The midship draught at which ``hull`` displaces ``volume_m3`` at the given trim [m].
-
-    Solved to 1e-9 m (Brent) in ``[0.5, 1.5] × guess`` (default guess: half the hull's depth).
-    """
-    from rollkit.hydrostatics.static import upright_hydrostatics
-
-    g = float(guess_m) if guess_m is not None else 0.5 * float(np.max(hull.z))
-
-    def excess(t: float) -> float:
-        return float(upright_hydrostatics(hull, t, trim_m=trim_m, kg_m=0.0, lpp_m=lpp_m)["volume"]) - volume_m3
-
-    lo, hi = 0.5 * g, min(1.5 * g, 0.999 * float(np.max(hull.z)))
-    if excess(lo) * excess(hi) > 0:
-        raise ValueError(f"no draught in [{lo:.3f}, {hi:.3f}] m displaces {volume_m3:.1f} m3")
-    return float(brentq(excess, lo, hi, xtol=1e-9))
-
-
-def ship_with_form(ship: "Ship", *, flare: float = 1.0, bilge: float = 0.0) -> "Ship":
-    """The ship with its flare scaled by ``flare`` and its bilge fullness changed by ``bilge``.
-
-    The same mass, radii of gyration, bilge keels and **upright GM**: the flare acts above the
-    calm waterline of the ship file (:func:`flare_hull`; displacement, centres and GM unchanged),
-    the bilge below it (:func:`bilge_hull`), after which the ship floats at the draught that
-    keeps its displacement (:func:`draft_for_volume`) and KG moves with the metacentre so that
-    GM stays the ship file's: a ship's GM is what its inclining test measures (the C11's 0.993 m
-    is Table 1's), its KG is derived from it. A fuller bilge at a fixed KG would lower KB and
-    with it GM (s = 0.5 on the C11: draught −0.24 m, GM 0.99 → 0.59 m), which is the ``kg``
-    candidate's effect, not a form's. Identity: the ship itself.
-    """
-    if flare == 1.0 and bilge == 0.0:
-        return ship
-    zw = ship.hull.waterline_height(ship.draft_m, ship.trim_m, ship.lpp_m)
-    hull = ship.hull
-    tag = []
-    if bilge != 0.0:
-        hull = bilge_hull(hull, bilge, zw)
-        tag.append(f"bilge {bilge:+.3g}")
-    if flare != 1.0:
-        hull = flare_hull(hull, flare, zw)
-        tag.append(f"flare x{flare:.3g}")
-    hull = dataclasses.replace(hull, name=f"{ship.hull.name} ({', '.join(tag)})")
-    if bilge == 0.0:
-        return dataclasses.replace(ship, hull=hull)
-    draft = draft_for_volume(hull, ship.volume_m3, trim_m=ship.trim_m, lpp_m=ship.lpp_m, guess_m=ship.draft_m)
-    moved = dataclasses.replace(ship, hull=hull, draft_m=draft)
-    kg = float(ship.kg_m) + float(moved.gm_m) - float(ship.gm_m)   # KM_new - GM
-    return dataclasses.replace(moved, kg_m=kg)

@@ -564,7 +564,7 @@ def _balance_fast(sec: _Sections, heel: np.ndarray, zeta: np.ndarray, volume: fl
     EquilibriumError
         As :func:`_balance`.
     """
-    from rollkit.hydrostatics import _gz_batch
+    import rollkit.hydrostatics._gz_batch as _gz_batch
 
     c, s = np.cos(heel)[None, :], np.sin(heel)[None, :]
     if not _gz_batch.available():

@@ -58,6 +58,7 @@ __all__ = [
     "random_decay_case",
     "C11_T44_S",
     "c11_decay_truths",
+    "synthetic_decay_coefficients",
     "C11_OMEGA0",
     "C11_DECAY",
     "C11_INITIAL_HEELS_DEG",
@@ -814,3 +815,23 @@ def write_c11_decay_set(directory: str | Path, seed: int = 2024, period_s: float
         for ds in case.records():
             paths.append(write_csv(ds, directory / f"c11_{speed:g}kn_run{ds.attrs['run']}.csv"))
     return paths
+
+
+def synthetic_decay_coefficients(ship, radiation_model, *, seed: int = 2024) -> dict[str, float]:
+    """Decay-damping coefficients of a ship from synthetic decays at its own calm roll period.
+
+    The committed decay records (``data/c11/decay``, SYNTHETIC) are at T44 = 22.78 s, the
+    committed ship's period; a ship inferred with another k_xx rolls with another period, so its
+    decays are regenerated there — :func:`c11_decay_cases` at the gz rung's
+    calm period of that ship, the same damping curve ``ν_e(A)`` (Fig. 2's span kept), the 0 kn
+    set — and fitted as notebook 01 fits the committed ones (:func:`rollkit.analysis.decay.fit_decay`,
+    linear + quadratic + cubic). Returns the ``coefficients`` of the ``decay`` damping
+    (:func:`rollkit.analysis.table2.decay_coefficients`).
+    """
+    from rollkit.analysis.decay import fit_decay
+    from rollkit.analysis.table2 import decay_coefficients
+    from rollkit.dynamics.hull import GZSimulator
+
+    omega = GZSimulator(ship, radiation_model=radiation_model).roll_frequency(None)
+    case = c11_decay_cases(seed, period_s=2.0 * math.pi / omega)[0.0]
+    return decay_coefficients(fit_decay(case.records(), ode=False))
