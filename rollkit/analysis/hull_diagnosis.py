@@ -114,7 +114,9 @@ FLOORS = {"amplitude": 0.0008727, "amplitude_rel": 0.1073, "phase": 0.1475, "mea
           "heave_amplitude": 0.01, "pitch_amplitude": 3.491e-04}
 #: Score a cause needs to be named (calibrated: the smallest whole score with at most 5 % of the
 #: 100 no-effect calibration campaigns above it — five of 100; their best scores' 95th
-#: percentile is 12.1).
+#: percentile is 12.1). Re-run with the menu of flare, bilge, k_xx to +80 % and the GZ modulation
+#: to +2.0 (same seeds, 2026-12-22, 6 021 s on 2 loaded cores): the same floors, the same 13
+#: (95th percentile 12.14, five of 100 above it).
 EVIDENCE_THRESHOLD = 13.0
 #: Below this p-value of the best model's χ² the answer is ``unexplained``. The calibration
 #: cannot resolve it: the 100 no-effect campaigns' final models all have p > 0.5 (median 0.999;
