@@ -133,9 +133,9 @@ def leave_one_out(ship_path: str | Path, table: xr.Dataset, *, candidates: Seque
     try:
         for fold in folds:
             keep = [j for j, t in enumerate(tests) if t != fold]
-            runs = [r for r, j in zip(amplitude_runs(measured[keep], [waves[j] for j in keep], sigma_rad=1.0,
-                                                     names=[tests[j] for j in keep]), keep)]
-            for r, j in zip(runs, keep):
+            runs = amplitude_runs(measured[keep], [waves[j] for j in keep], sigma_rad=1.0,
+                                  names=[tests[j] for j in keep])
+            for r, j in zip(runs, keep):   # each test's own uncertainty (amplitude_runs takes one)
                 r.amplitude_sigma = float(sigma[j])
             res = diagnose_hull(ship, [], runs, model=model, candidates=list(candidates), loo=False,
                                 duration_s=duration_s)

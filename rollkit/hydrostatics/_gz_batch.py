@@ -306,6 +306,24 @@ def available() -> bool:
 
 
 # ---------------------------------------------------------------------- entry points
+def rotated_edges(ch: np.ndarray, sh: np.ndarray, y: np.ndarray, z: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The section polygons' edges in the heeled frame (the reference table's and the NumPy fast path's).
+
+    ``ch``, ``sh`` broadcast against ``(S, M)`` polygons ``y``, ``z`` [m]. Returns the start
+    vertices' transverse ``xi0`` and vertical ``v0`` coordinates, the end vertices' ``v1``, the
+    edges' rise ``dv``, whether they slope (``dv != 0``) and their ``dxi/dv`` (0 where level).
+    """
+    xi0 = ch * y - sh * z
+    v0 = sh * y + ch * z
+    xi1 = np.roll(xi0, -1, axis=-1)
+    v1 = np.roll(v0, -1, axis=-1)
+    dv = v1 - v0
+    sloped = dv != 0.0
+    r = np.where(sloped, (xi1 - xi0) / np.where(sloped, dv, 1.0), 0.0)
+    return xi0, v0, v1, dv, sloped, r
+
+
 def tabulate(y: np.ndarray, z: np.ndarray, heel: np.ndarray, compiled: bool | None = None
              ) -> tuple[np.ndarray, np.ndarray]:
     """The reference table's intervals and coefficients, by edge spans.
@@ -350,14 +368,7 @@ def tabulate_numpy(y: np.ndarray, z: np.ndarray, heel: np.ndarray) -> tuple[np.n
     """
     H = heel.size
     S, M = y.shape
-    ch, sh = np.cos(heel)[:, None, None], np.sin(heel)[:, None, None]
-    xi0 = ch * y - sh * z                                  # (H, S, M)
-    v0 = sh * y + ch * z
-    xi1 = np.roll(xi0, -1, axis=-1)
-    v1 = np.roll(v0, -1, axis=-1)
-    dv = v1 - v0
-    sloped = dv != 0.0
-    r = np.where(sloped, (xi1 - xi0) / np.where(sloped, dv, 1.0), 0.0)
+    xi0, v0, v1, dv, sloped, r = rotated_edges(np.cos(heel)[:, None, None], np.sin(heel)[:, None, None], y, z)
     sgn = np.sign(dv)
     rows = H * S
     v2 = v0.reshape(rows, M)

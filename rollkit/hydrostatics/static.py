@@ -232,6 +232,8 @@ class _Table:
 
 
 def _tabulate(sec: _Sections, heel: np.ndarray, chunk_elems: int = 3_000_000) -> _Table:
+    import rollkit.hydrostatics._gz_batch as _gz_batch
+
     c, s = np.cos(heel), np.sin(heel)
     S, M = sec.y.shape
     lo_all = np.empty((heel.size, S, M))
@@ -239,14 +241,8 @@ def _tabulate(sec: _Sections, heel: np.ndarray, chunk_elems: int = 3_000_000) ->
     step = max(1, chunk_elems // (S * M * M))
     for h0 in range(0, heel.size, step):
         hs = slice(h0, min(h0 + step, heel.size))
-        ch, sh = c[hs, None, None], s[hs, None, None]
-        xi0 = ch * sec.y - sh * sec.z                      # (h, S, M)
-        v0 = sh * sec.y + ch * sec.z
-        xi1 = np.roll(xi0, -1, axis=-1)
-        v1 = np.roll(v0, -1, axis=-1)
-        dv = v1 - v0
-        sloped = dv != 0.0
-        r = np.where(sloped, (xi1 - xi0) / np.where(sloped, dv, 1.0), 0.0)
+        xi0, v0, v1, dv, sloped, r = _gz_batch.rotated_edges(c[hs, None, None], s[hs, None, None], sec.y,
+                                                             sec.z)   # (h, S, M)
         sgn = np.sign(dv)
         vmin, vmax = np.minimum(v0, v1), np.maximum(v0, v1)
         lo = np.sort(v0, axis=-1)                            # (h, S, K)
