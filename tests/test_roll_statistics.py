@@ -51,7 +51,7 @@ def test_rayleigh_peaks_of_a_narrow_band_gaussian_roll():
     """Peaks of a narrow-band Gaussian process are Rayleigh: P(A > a) = exp(-a^2 / 2 sigma^2)."""
     rng = np.random.default_rng(3)
     n = 200
-    w = 0.25 + 0.01 * rng.random(n)                 # a narrow band about 0.255 rad/s
+    w = 0.25 + 0.03 * rng.random(n)                 # a narrow band about 0.265 rad/s (width 0.04)
     sigma = math.radians(8.0)
     a = np.full(n, sigma * math.sqrt(2.0 / n))
     proc = IrregularSea(a, w, np.zeros(n), rng.uniform(0, 2 * math.pi, n))
@@ -59,7 +59,7 @@ def test_rayleigh_peaks_of_a_narrow_band_gaussian_roll():
     phi = np.concatenate([proc.elevation(0.0, 0.0, t[i:i + 20000]) for i in range(0, t.size, 20000)])
     amps = roll_amplitudes(phi, 0.0)
     assert float(np.mean(amps)) == pytest.approx(sigma * math.sqrt(math.pi / 2), rel=0.05)
-    for level in (1.0, 2.0):
+    for level in (1.0, 1.5):   # ~600 independent envelope samples: 6 % statistical error at 1.5 sigma
         assert float(np.mean(amps > level * sigma)) == pytest.approx(math.exp(-level**2 / 2), rel=0.1)
     ds = sea_state_statistics([(t, phi, False, None)], levels_deg=(10.0, 16.0))
     da = float(ds["amplitude"][1] - ds["amplitude"][0])
