@@ -185,6 +185,211 @@ def _filon(nodes: np.ndarray, t: np.ndarray) -> np.ndarray:
     return W
 
 
+# -- the lean transforms of the fast path (issue 21) ---------------------------------------------
+# The reference builds the complex (n_t, n_nodes) weight matrix W with the series of φ0, φ1 on
+# every (t, width) pair and contracts it with all 36 elements of the 6x6 matrices. The model
+# needs only the real part (K, the cosine transform) or only the imaginary part (the sine
+# transform of A∞; both only at forward speed), and at most 9 distinct non-zero elements (the
+# sway-roll-yaw and heave-pitch blocks, symmetric). The fast path builds the needed part from
+# cos and sin of real arguments, the series only where |x| < 1, and contracts distinct non-zero
+# columns only: the same sums to rounding (tests/test_radiation_fast.py).
+
+#: module switch: the lean transforms (tests and the benchmark flip it to compare with the reference)
+_FAST = True
+
+
+def _phi01_lean(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`_phi01` with the series evaluated only where ``|x| < 1`` (the same formulas)."""
+    x = np.asarray(x, float)
+    small = np.abs(x) < 1.0
+    p0 = np.empty(x.shape, complex)
+    p1 = np.empty(x.shape, complex)
+    xs = x[small]
+    if xs.size:
+        s0 = np.zeros(xs.shape, complex)
+        s1 = np.zeros(xs.shape, complex)
+        term = np.ones(xs.shape, complex)
+        for n in range(18):
+            s0 += term / ((n + 1) * (n + 2))
+            s1 += term / (n + 2)
+            term = term * (1j * xs) / (n + 1)
+        p0[small], p1[small] = s0, s1
+    big = ~small
+    xl = x[big]
+    e = np.exp(1j * xl)
+    e0 = (e - 1.0) / (1j * xl)
+    q1 = (e - e0) / (1j * xl)
+    p0[big], p1[big] = e0 - q1, q1
+    return p0, p1
+
+
+#: the series of φ0, φ1 for the compiled loop: ``[k, n] = ±1/(n! (n+1)(n+2))`` (k = 0) and
+#: ``±1/(n! (n+2))`` (k = 1), the sign of ``i^n`` folded in (+ for n mod 4 in {0, 1})
+_PHI_SERIES = np.array([[(1.0 if (n // 2) % 2 == 0 else -1.0) / (math.factorial(n) * (n + 1) * (n + 2))
+                         for n in range(18)],
+                        [(1.0 if (n // 2) % 2 == 0 else -1.0) / (math.factorial(n) * (n + 2))
+                         for n in range(18)]])
+
+
+def _filon_rows_py(nodes: np.ndarray, t: np.ndarray, inverse: np.ndarray, x: np.ndarray,
+                   series: np.ndarray, real: bool, imag: bool, Wr: np.ndarray, Wi: np.ndarray) -> None:
+    """The loop form of :func:`_filon_parts` (compiled by numba), written into ``Wr``, ``Wi``.
+
+    φ0, φ1 of each (t, distinct width) from ``x = t h`` as in :func:`_phi01` (series for
+    ``|x| < 1``). ``e^{i t ω_k}`` by rotation from the previous node while the step stays the
+    same (to the nodes' rounding, 2e-15 |ω_k|), recomputed from ``cos``, ``sin`` every 16 nodes:
+    the phase error is at most ~16 t 2e-15 |ω|, a few 1e-12 rad at t = 60 s (the reference's
+    own rounding of ``t ω`` is ~1e-14 rad; its φ of a width class is within 1e-9 relative).
+
+    Parameters
+    ----------
+    nodes : (n_nodes,) increasing; t : (n_t,); inverse : (n_nodes-1,) the width class of each
+    segment; x : (n_t, n_unique) ``t h`` of each class's representative; series :
+    :data:`_PHI_SERIES`; real, imag : the parts
+    wanted; Wr, Wi : (n_t, n_nodes) zeros (a part not wanted may be any array).
+    """
+    n_t, n_u = x.shape
+    n_seg = nodes.size - 1
+    p0 = np.empty(n_u, np.complex128)
+    p1 = np.empty(n_u, np.complex128)
+    for a in range(n_t):
+        for u in range(n_u):
+            xu = x[a, u]
+            if abs(xu) < 1.0:
+                # the 18-term series of _phi01 in real arithmetic, Horner in y = x²: i^n puts
+                # the even terms in the real part and the odd ones in the imaginary part
+                y = xu * xu
+                r0 = 0.0
+                i0 = 0.0
+                r1 = 0.0
+                i1 = 0.0
+                for m in range(8, -1, -1):
+                    r0 = r0 * y + series[0, 2 * m]
+                    i0 = i0 * y + series[0, 2 * m + 1]
+                    r1 = r1 * y + series[1, 2 * m]
+                    i1 = i1 * y + series[1, 2 * m + 1]
+                p0[u] = complex(r0, xu * i0)
+                p1[u] = complex(r1, xu * i1)
+            else:
+                # e0 = (e - 1)/(i x), q1 = (e - e0)/(i x), p0 = e0 - q1; z/(i x) = (Im z, -Re z)/x
+                cx = math.cos(xu)
+                sx = math.sin(xu)
+                e0r = sx / xu
+                e0i = -(cx - 1.0) / xu
+                q1r = (sx - e0i) / xu
+                q1i = -(cx - e0r) / xu
+                p0[u] = complex(e0r - q1r, e0i - q1i)
+                p1[u] = complex(q1r, q1i)
+        ta = t[a]
+        c = 0.0
+        s = 0.0
+        rc = 1.0
+        rs = 0.0
+        step = 0.0
+        run = 0
+        for k in range(n_seg):
+            h = nodes[k + 1] - nodes[k]
+            if run == 0 or abs(nodes[k] - nodes[k - 1] - step) > 2e-15 * abs(nodes[k]):
+                xk = ta * nodes[k]
+                c = math.cos(xk)
+                s = math.sin(xk)
+                step = h
+                rc = math.cos(ta * h)
+                rs = math.sin(ta * h)
+                run = 16
+            else:
+                c, s = c * rc - s * rs, s * rc + c * rs
+            run -= 1
+            q0 = p0[inverse[k]]
+            q1 = p1[inverse[k]]
+            ch = h * c
+            sh = h * s
+            if real:
+                Wr[a, k] += ch * q0.real - sh * q0.imag
+                Wr[a, k + 1] += ch * q1.real - sh * q1.imag
+            if imag:
+                Wi[a, k] += ch * q0.imag + sh * q0.real
+                Wi[a, k + 1] += ch * q1.imag + sh * q1.real
+
+
+def _compile_rows():
+    """:func:`_filon_rows_py` compiled by numba, or None (``ROLLKIT_NO_NUMBA=1`` or no numba)."""
+    import os
+
+    if os.environ.get("ROLLKIT_NO_NUMBA", "").strip().lower() in ("1", "true", "yes", "on"):
+        return None
+    try:
+        import numba
+    except ImportError:
+        return None
+    return numba.njit(cache=True, nogil=True, error_model="numpy")(_filon_rows_py)
+
+
+_ROWS = _compile_rows()
+
+
+def _filon_parts(nodes: np.ndarray, t: np.ndarray, real: bool = True, imag: bool = False
+                 ) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """``W.real`` and/or ``W.imag`` of :func:`_filon` (None for a part not asked for).
+
+    ``W[:, k] += h_k e^{i t ω_k} φ0(t h_k)``, ``W[:, k+1] += h_k e^{i t ω_k} φ1(t h_k)`` in real
+    arithmetic: ``Re(e φ) = h (cos·Re φ - sin·Im φ)``, ``Im(e φ) = h (cos·Im φ + sin·Re φ)``; by
+    the compiled loop :func:`_filon_rows_py` when numba is available, else by whole arrays.
+    """
+    nodes = np.asarray(nodes, float)
+    t = np.atleast_1d(np.asarray(t, float))
+    h = np.diff(nodes)
+    key, inverse = np.unique(np.round(h / h.max(), 9), return_inverse=True)
+    first = np.zeros(key.size, int)
+    first[inverse[::-1]] = np.arange(h.size)[::-1]
+    x = t[:, None] * h[first][None, :]                        # (n_t, n_unique)
+    if _ROWS is not None:
+        Wr = np.zeros((t.size, nodes.size)) if real else np.zeros((1, 1))
+        Wi = np.zeros((t.size, nodes.size)) if imag else np.zeros((1, 1))
+        _ROWS(nodes, t, inverse.ravel().astype(np.intp), x, _PHI_SERIES, bool(real), bool(imag), Wr, Wi)
+        return (Wr if real else None), (Wi if imag else None)
+    p0, p1 = _phi01_lean(x)
+    arg = t[:, None] * nodes[None, :-1]
+    c, s = np.cos(arg), np.sin(arg)
+    c *= h
+    s *= h
+    out = []
+    for want, part in ((real, 0), (imag, 1)):
+        if not want:
+            out.append(None)
+            continue
+        W = np.zeros((t.size, nodes.size))
+        for k, p in ((0, p0), (1, p1)):
+            pr, pi = p.real[:, inverse], p.imag[:, inverse]
+            if part == 0:
+                W[:, k:k + h.size] += c * pr - s * pi
+            else:
+                W[:, k:k + h.size] += c * pi + s * pr
+        out.append(W)
+    return out[0], out[1]
+
+
+def _contract(W: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """``tensordot(W, values, axes=(1, 0))`` over the distinct non-zero columns of ``values`` only
+    (a zero column gives exact zeros, equal columns equal results)."""
+    flat = values.reshape(values.shape[0], -1)
+    out = np.zeros((W.shape[0], flat.shape[1]))
+    distinct: list[int] = []          # representative columns (few: np.unique(axis=1) costs more)
+    source = np.full(flat.shape[1], -1)
+    for j in np.flatnonzero(np.any(flat != 0, axis=0)):
+        for r, k in enumerate(distinct):
+            if np.array_equal(flat[:, j], flat[:, k]):
+                source[j] = r
+                break
+        else:
+            source[j] = len(distinct)
+            distinct.append(int(j))
+    if distinct:
+        used = np.flatnonzero(source >= 0)
+        out[:, used] = (W @ flat[:, distinct])[:, source[used]]
+    return out.reshape((W.shape[0],) + values.shape[1:])
+
+
 def cosine_transform(omega: ArrayLike, values: ArrayLike, t: ArrayLike) -> np.ndarray:
     """``(2/π) ∫_0^{ω_N} f(ω) cos ωt dω`` of a piecewise-linear f given at ``omega``.
 
@@ -560,7 +765,10 @@ class RadiationModel:
         # Ogilvie: A∞ from the zero-speed kernel about O
         t = np.arange(0.0, t_cut + 0.5 * _DT_FINE, _DT_FINE)
         k0, kx = proto._kernels_o(t)
-        ks = _time_transform(t, k0, om).imag          # ∫ K sin ωt dt, (n_w, 6, 6)
+        if _FAST:   # the sine transform alone, distinct non-zero elements
+            ks = _contract(_filon_parts(t, om, real=False, imag=True)[1], k0)
+        else:
+            ks = _time_transform(t, k0, om).imag      # ∫ K sin ωt dt, (n_w, 6, 6)
         est = a0 + ks / om[:, None, None]
         use = om * t_cut >= 4 * math.pi
         if use.sum() < 3:
@@ -577,7 +785,11 @@ class RadiationModel:
         A_o, B_o = stf_speed_terms(a0, b0, om, U)
         dx, dy, dz = off
 
+        T = transform_matrix(dx, dz, dy)
+
         def g(m):
+            if _FAST:   # T Z Tᵀ by two stacked products (the einsum of reference_transform is slower)
+                return np.matmul(np.matmul(T, m), T.T)
             return reference_transform(m, dx, dz, dy)
 
         return cls(speed_m_s=U, offset_m=off, omega=om, added_mass=g(A_o), damping=g(B_o),
@@ -590,9 +802,14 @@ class RadiationModel:
 
     def _kernels_o(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Zero-speed velocity kernel and displacement kernel about O at lags t, (n_t, 6, 6) each."""
-        W = _filon(self._nodes, t)
-        k0 = (2.0 / math.pi) * np.tensordot(W.real, self._b_nodes, axes=(1, 0))
         U = self.speed_m_s
+        if _FAST:   # only the parts needed: the real one, the imaginary one at forward speed
+            Wr, Wi = _filon_parts(self._nodes, t, real=True, imag=U != 0.0)
+            k0 = (2.0 / math.pi) * _contract(Wr, self._b_nodes)
+        else:
+            W = _filon(self._nodes, t)
+            Wi = W.imag
+            k0 = (2.0 / math.pi) * np.tensordot(W.real, self._b_nodes, axes=(1, 0))
         kx = np.zeros_like(k0)
         if U == 0.0:
             return k0, kx
@@ -604,7 +821,7 @@ class RadiationModel:
             ratio = np.empty_like(b)
             ratio[1:] = b[1:] / nodes[1:]
             ratio[0] = ratio[1] if self._low_p[k, k] == 1.0 else 0.0    # B/ω at ω = 0
-            kx[:, i, i] = -U**2 * (2.0 / math.pi) * (W.imag @ ratio)   # U² L(τ)
+            kx[:, i, i] = -U**2 * (2.0 / math.pi) * (Wi @ ratio)       # U² L(τ)
         return k0, kx
 
     def retardation(self, t: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
