@@ -61,6 +61,14 @@ __all__ = ["IrregularSea", "grim_transfer", "irregular_sea", "realised_spectrum"
 
 #: spacing rules of :func:`irregular_sea`
 SPACINGS = ("random", "equal")
+#: samples per block of :meth:`IrregularSea.phasor_sums`
+_BLOCK = 256
+
+
+def _uniform(t: np.ndarray) -> bool:
+    """Whether the 1-D times are equally spaced (to 1e-9 of the step)."""
+    d = np.diff(t)
+    return bool(d.size and d[0] > 0 and np.allclose(d, d[0], rtol=0, atol=1e-9 * d[0]))
 
 
 @dataclass(frozen=True)
@@ -159,13 +167,13 @@ class IrregularSea:
         return np.where(z <= zeta, p, 0.0)
 
     def record(self, duration_s: float, dt_s: float = 0.5, x_m: float = 0.0, y_m: float = 0.0,
-               speed_m_s: float = 0.0, chunk: int = 4096) -> xr.Dataset:
+               speed_m_s: float = 0.0) -> xr.Dataset:
         """The elevation at one point from 0 to ``duration_s``: a Dataset ``wave(time)`` [m]."""
         n = int(math.floor(float(duration_s) / float(dt_s))) + 1
         if n < 2:
             raise ValueError(f"duration_s {duration_s!r} must hold at least two steps of dt_s {dt_s!r}")
         t = np.arange(n) * float(dt_s)
-        zeta = np.concatenate([self.elevation(x_m, y_m, t[i:i + chunk], speed_m_s) for i in range(0, n, chunk)])
+        zeta = self.phasor_sums(t, self.amplitude_m, x_m, y_m, speed_m_s)[0].real
         ds = xr.Dataset({"wave": ("time", zeta)}, coords={"time": t})
         ds["wave"].attrs.update(units="m", long_name="wave elevation")
         ds["time"].attrs.update(units="s", long_name="time")
@@ -203,8 +211,44 @@ class IrregularSea:
                         x_centre_m: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
         """``(ζ_c(t), ζ_s(t))`` [m] of Grim's fit (module docstring)."""
         tc, ts = grim_transfer(self.k_rad_m * np.cos(self.heading_rad), length_m)
-        theta = self._phase(x_centre_m, 0.0, t_s, speed_m_s)
+        t = np.asarray(t_s, float)
+        if t.ndim == 1 and t.size > _BLOCK and _uniform(t):
+            z = self.phasor_sums(t, np.stack([self.amplitude_m * tc, self.amplitude_m * ts]), x_centre_m, 0.0,
+                                 speed_m_s)
+            return z[0].real, -z[1].imag
+        theta = self._phase(x_centre_m, 0.0, t, speed_m_s)
         return np.cos(theta) @ (self.amplitude_m * tc), -(np.sin(theta) @ (self.amplitude_m * ts))
+
+    def phasor_sums(self, t_s: np.ndarray, weights: np.ndarray, x_m: float = 0.0, y_m: float = 0.0,
+                    speed_m_s: float = 0.0) -> np.ndarray:
+        """``Σ_i w_ji e^{i θ_i(x, y, t)}`` for each row ``w_j`` of ``weights`` at equally spaced times.
+
+        ``θ_i`` is the phase of the module docstring at the fixed point ``(x, y)``. The times are
+        cut into blocks of :data:`_BLOCK` samples; in a block starting at ``t0``,
+        ``e^{iθ_i(t0 + mΔ)} = e^{iθ_i(t0)} e^{-i ω_e,i m Δ}``, and the second factor is one
+        (block, N) matrix for all blocks: a complex matrix product per block instead of a sine
+        and a cosine per sample and component (exact: every block's start is evaluated anew).
+
+        Returns
+        -------
+        numpy.ndarray
+            Complex, shape ``(n_weights, n_times)``.
+        """
+        t = np.asarray(t_s, float)
+        w = np.atleast_2d(np.asarray(weights, float))
+        if t.size < 2:
+            return np.exp(1j * self._phase(x_m, y_m, t, speed_m_s)) @ w.T.astype(complex)
+        dt = float(t[1] - t[0])
+        we = self.encounter_frequency(speed_m_s)
+        m = np.arange(_BLOCK)
+        rot = np.exp(-1j * np.outer(m * dt, we))                  # (block, N)
+        starts = t[::_BLOCK]
+        anchor = np.exp(1j * self._phase(x_m, y_m, starts, speed_m_s))   # (n_blocks, N)
+        out = np.empty((w.shape[0], starts.size * _BLOCK), complex)
+        for j in range(w.shape[0]):
+            # (n_blocks, N) * w -> each block's start phasors; times the rotations: (n_blocks, block)
+            out[j] = ((anchor * w[j]) @ rot.T).reshape(-1)
+        return out[:, :t.size]
 
 
 def grim_transfer(kappa_rad_m: np.ndarray, length_m: float) -> tuple[np.ndarray, np.ndarray]:

@@ -1,0 +1,116 @@
+"""Hull runs in irregular seas: :func:`simulate_sea`, the irregular-sea counterpart of
+:func:`rollkit.dynamics.ladder.simulate_ship`.
+
+Rungs: ``gz`` through Grim's effective wave (:class:`rollkit.dynamics.grim.GrimSimulator`). The
+3dof and 6dof rungs do not take an irregular sea yet (their pressure kernel integrates one
+exponential decay per run: a sum of components needs the per-component decay); they raise
+``NotImplementedError`` naming the gz rung.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+import xarray as xr
+
+from rollkit.core.seas import IrregularSea
+from rollkit.hydrodynamics.retardation import RadiationModel
+from rollkit.ship import Ship
+
+__all__ = ["SEA_DAMPING_KINDS", "simulate_sea"]
+
+#: viscous roll dampings an irregular-sea run takes (blended iterates on a steady amplitude,
+#: which an irregular sea does not have)
+SEA_DAMPING_KINDS = ("none", "ikeda", "decay", "coefficients")
+
+
+def simulate_sea(ship: Ship, seas: IrregularSea | Sequence[IrregularSea], *, rung: str = "gz",
+                 roll_damping: str = "ikeda", coefficients: dict | None = None, speed_m_s: float = 0.0,
+                 duration_s: float = 10800.0, dt_s: float | None = None, roll0_rad: float = math.radians(2.0),
+                 smith: bool = True, radiation_model: RadiationModel | None = None,
+                 capsize_angle_rad: float | None = None, amplitude_step_m: float | None = None,
+                 sample_dt_s: float | None = None, decay_radiation: str = "rung") -> xr.Dataset:
+    """Simulate one run per sea (realisations) of the ship in irregular seas.
+
+    Parameters
+    ----------
+    ship
+        The ship (its ``tcg_m`` and ``model_changes`` act as on the gz rung).
+    seas
+        One :class:`~rollkit.core.seas.IrregularSea` per run.
+    rung
+        ``"gz"`` (Grim's effective wave); ``"3dof"``/``"6dof"`` raise ``NotImplementedError``.
+    roll_damping, coefficients, decay_radiation
+        As :func:`~rollkit.dynamics.ladder.simulate_ship`, without ``blended``; Ikeda's damping is
+        taken at the natural roll frequency.
+    speed_m_s, duration_s, dt_s, roll0_rad, smith, radiation_model, capsize_angle_rad
+        As :func:`~rollkit.dynamics.ladder.simulate_ship`.
+    amplitude_step_m
+        Amplitude step of Grim's GZ tables [m] (default :data:`rollkit.dynamics.grim.AMPLITUDE_STEP_M`).
+    sample_dt_s
+        Output sample interval [s] (default 0.5 s, in whole steps).
+
+    Returns
+    -------
+    xarray.Dataset
+        ``roll``, ``effective_wave_amplitude`` and ``effective_wave_crest`` over ``(run, time)``;
+        ``capsized`` and ``capsize_time`` over ``run``; attributes: ship, rung, damping, step,
+        natural roll period, the sea's metadata (of the first run) and each run's ``seed``.
+    """
+    from rollkit.dynamics import grim
+    from rollkit.dynamics.hull import GZSimulator
+    from rollkit.dynamics.ladder import roll_damping_for
+
+    seas = [seas] if isinstance(seas, IrregularSea) else list(seas)
+    if rung in ("3dof", "6dof"):
+        raise NotImplementedError(f"the {rung} rung does not take an irregular sea yet (its pressure kernel has one "
+                                  "exponential decay per run); use the gz rung (Grim's effective wave)")
+    if rung != "gz":
+        raise ValueError(f"rung must be gz, 3dof or 6dof, got {rung!r}")
+    if roll_damping not in SEA_DAMPING_KINDS:
+        raise ValueError(f"roll damping in an irregular sea must be one of {', '.join(SEA_DAMPING_KINDS)}, got "
+                         f"{roll_damping!r}" + (" (blended iterates on a steady amplitude, which an irregular sea "
+                                                "does not have)" if roll_damping == "blended" else ""))
+    changes = dict(getattr(ship, "model_changes", None) or {})
+    tcg = float(getattr(ship, "tcg_m", 0.0) or 0.0)
+    rad = radiation_model if radiation_model is not None else RadiationModel.from_ship(ship, speed_m_s)
+    from rollkit.dynamics.restoring import RestoringChange
+
+    restoring = RestoringChange(heel_arm_m=tcg, **changes) if (tcg or changes) else None
+    sim = GZSimulator(ship, speed_m_s=speed_m_s, radiation_model=rad, smith=smith,
+                      capsize_angle_rad=capsize_angle_rad, restoring=restoring)
+    omega = sim.roll_frequency(None)
+    damping = roll_damping_for(roll_damping, ship, rad, omega=omega, speed_m_s=speed_m_s, coefficients=coefficients,
+                               simulator=sim, decay_radiation=decay_radiation)
+    sim.roll_damping = damping
+    g = grim.GrimSimulator(sim, **({} if amplitude_step_m is None else {"amplitude_step_m": amplitude_step_m}))
+    out = g.run(seas, duration_s=duration_s, dt_s=dt_s, roll0_rad=roll0_rad, sample_dt_s=sample_dt_s)
+    nb = len(seas)
+    ds = xr.Dataset(
+        {"roll": (("run", "time"), out.roll.T),
+         "effective_wave_amplitude": (("run", "time"), out.effective_amplitude.T),
+         "effective_wave_crest": (("run", "time"), out.crest.T),
+         "capsized": ("run", out.capsized.astype(int)),
+         "capsize_time": ("run", out.capsize_time),
+         "seed": ("run", [int(s.metadata.get("seed", -1)) for s in seas])},
+        coords={"run": np.arange(nb), "time": out.time})
+    meta = {"roll": ("rad", "roll angle"),
+            "effective_wave_amplitude": ("m", "amplitude of Grim's effective wave (length Lpp)"),
+            "effective_wave_crest": ("m", "crest position of Grim's effective wave from midship, forward positive"),
+            "capsized": ("1", "roll exceeded the capsize angle; the run was frozen there"),
+            "capsize_time": ("s", "time the capsize angle was exceeded (NaN if not capsized)"),
+            "seed": ("1", "seed of the sea realisation (-1: not generated from a seed)"),
+            "run": ("1", "run (realisation) index"), "time": ("s", "time")}
+    for k, (u, ln) in meta.items():
+        ds[k].attrs.update(units=u, long_name=ln)
+    attrs = {"ship": ship.name, "rung": "gz (Grim's effective wave)", "speed_m_s": float(speed_m_s),
+             "damping": out.damping_label, "dt_s": out.dt_s, "natural_roll_period_s": 2 * math.pi / out.natural_frequency,
+             "radiation": "constant, at the natural roll frequency", "smith": int(bool(smith)),
+             "capsize_angle_rad": float(sim.capsize_angle), "grim_amplitude_top_m": out.amplitude_top_m,
+             "grim_clipped_fraction": out.clipped_fraction, "integrator": "classical RK4, fixed step"}
+    attrs.update({f"sea_{k}": (v if isinstance(v, (int, float, str)) else str(v)) for k, v in seas[0].metadata.items()
+                  if k != "seed"})
+    ds.attrs.update(attrs)
+    return ds
