@@ -42,7 +42,7 @@ def _ramp(t, ramp_s):  # pragma: no cover - compiled
 
 def _accel(t, qs, vs, mu, use_mu, acc, act, w, c, wv, dm):  # pragma: no cover - compiled
     """Accelerations of the active dofs at stage time ``t``; False when the pressure force is not finite."""
-    qf, vf, heave, roll, pitch, surge, sway, yaw, ampt, zeta, zx, out5, F = w
+    qf, vf, heave, roll, pitch, surge, sway, yaw, ampt, zeta, zx, out5, F, par, rows, work = w
     (heave_eq, pitch_eq, heel_eq, heel_arm, mg, BaT, CaT, MinvT, dx_st, arm_st, ramp_s, flags, geom, stn, cst,
      tab) = c
     waving, amp, kc, ks, we_w, phase, kvec, diffracting, fd_re, fd_im, we_run = wv
@@ -67,7 +67,10 @@ def _accel(t, qs, vs, mu, use_mu, acc, act, w, c, wv, dm):  # pragma: no cover -
         for b in range(nb):
             ampt[b] = amp[b] * r
         _ship_wave(surge, sway, yaw, dx_st, arm_st, t, ampt, kc, ks, we_w, phase, zeta, zx)
-    total = _lean(geom, stn, cst, tab, heave, roll, pitch, zeta, zx, kvec, flags, out5)
+    if par:   # the (run, station) pairs among threads; the same numbers as _lean, bit for bit
+        total = _lean_par(geom, stn, cst, tab, heave, roll, pitch, zeta, zx, kvec, flags, out5, rows, work)
+    else:
+        total = _lean(geom, stn, cst, tab, heave, roll, pitch, zeta, zx, kvec, flags, out5)
     if not math.isfinite(total):
         return False
     for b in range(nb):
@@ -107,12 +110,12 @@ def _accel(t, qs, vs, mu, use_mu, acc, act, w, c, wv, dm):  # pragma: no cover -
 
 def _block_py(s0, s1, dt, act, roll_i, qa, va, traj, stride, alive, capsized, capsize_t, mon_d, mon_count,
               saw_steps, saw_floor, capsize, c, wv, dm, use_mem, buf, ptr, cols, w2, uses_disp, mu_prev,
-              have_prev):  # pragma: no cover - compiled
+              have_prev, par):  # pragma: no cover - compiled
     nb, na = qa.shape
     ns = c[8].size
     w = (np.zeros((nb, 6)), np.zeros((nb, 6)), np.empty(nb), np.empty(nb), np.empty(nb), np.empty(nb),
          np.empty(nb), np.empty(nb), np.empty(nb), np.zeros((nb, ns)), np.zeros((nb, ns)), np.empty((5, nb)),
-         np.empty(6 + na))
+         np.empty(6 + na), par, np.empty((nb, 7)), np.empty((nb * ns, 5)))
     n = buf.shape[0] // 2
     nc = cols.size
     mu = np.zeros((nb, 6))
@@ -278,10 +281,11 @@ def _compile():
     from rollkit.dynamics import gz_loop
     from rollkit.hydrostatics import pressure
 
-    if pressure._lean is None or pressure._ship_wave is None or not gz_loop.available():
+    if pressure._lean is None or pressure._lean_par is None or pressure._ship_wave is None or not gz_loop.available():
         return None
     g = globals()
     g["_lean"] = pressure._lean
+    g["_lean_par"] = pressure._lean_par
     g["_ship_wave"] = pressure._ship_wave
     g["_damping"] = gz_loop._damping
     jit = numba.njit(cache=True, nogil=True)
@@ -291,6 +295,39 @@ def _compile():
 
 
 _BLOCK = _compile()
+
+#: the pressure kernel's threads in :func:`hull_block`: None chooses (:func:`threads`), True forces
+#: the threaded kernel (numba's thread count), False the one-thread kernel (tests; results equal)
+PARALLEL: bool | None = None
+_ONE = ("1",)
+
+
+def threads() -> int:
+    """Threads :func:`hull_block` gives the pressure kernel: 1 (the one-thread kernel) or numba's count.
+
+    One thread inside a pytest-xdist worker (``PYTEST_XDIST_WORKER`` set: the workers already
+    share the cores), when ``OMP_NUM_THREADS`` or ``NUMBA_NUM_THREADS`` is 1, when the process
+    may run on one CPU only (its affinity mask) or numba's thread count
+    (``numba.get_num_threads()``, at most ``NUMBA_NUM_THREADS``) is 1; :data:`PARALLEL` overrides.
+    The result does not depend on it: the threaded kernel sums in a fixed order.
+    """
+    if _BLOCK is None:
+        return 1
+    if PARALLEL is not None:
+        import numba
+
+        return numba.get_num_threads() if PARALLEL else 1
+    env = os.environ
+    if env.get("PYTEST_XDIST_WORKER") or any(env.get(v, "").strip() in _ONE
+                                             for v in ("OMP_NUM_THREADS", "NUMBA_NUM_THREADS")):
+        return 1
+    try:
+        cpus = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):   # not on Linux
+        cpus = os.cpu_count() or 1
+    import numba
+
+    return max(1, min(cpus, numba.get_num_threads()))
 
 
 def available() -> bool:
@@ -339,7 +376,8 @@ def hull_block(s0: int, s1: int, dt: float, act: np.ndarray, roll_i: int, qa: np
     step, status = _BLOCK(int(s0), int(s1), float(dt), act, int(roll_i), qa, va, traj, int(stride), alive,
                           capsized, capsize_t, monitor._d, monitor._count, int(steps.SAWTOOTH_STEPS),
                           float(steps.SAWTOOTH_FLOOR), float(monitor.capsize_rad), consts, wave, dm,
-                          memory is not None, buf, ptr, cols, w2, bool(uses), mu_prev, have_prev)
+                          memory is not None, buf, ptr, cols, w2, bool(uses), mu_prev, have_prev,
+                          threads() > 1)
     if memory is not None:
         memory._p = int(ptr[0])
     return int(step), int(status)

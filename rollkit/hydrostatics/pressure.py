@@ -433,6 +433,196 @@ def _kernel_py(ys, zs, cphi, sphi, w, kvec, zeta, zx, th, weights, wx, xg_arm, k
 #   :func:`_kernel_py`'s to ~1e-16 relative (tests/test_pressure_fast.py).
 _LEAN_EDGE_CAP = 3.0        # ordinary edges: length <= this times the median edge length
 _USE_EXP, _NONE, _SURGE, _TILT, _WAVY = 1, 2, 4, 8, 16     # flag bits of :func:`_lean_py`
+_ROW = 7                    # per-row values of :func:`_lean_row_py`
+
+
+def _lean_row_py(cst, tab, heave, roll, pitch, kvec, b, use_exp, row):  # pragma: no cover - compiled
+    """Row ``b``'s pose values into ``row``: ``cos φ, sin φ, θ, level at x_ref, k, ξ_G, series length``."""
+    cp = math.cos(roll[b])
+    sp = math.sin(roll[b])
+    th = pitch[b]
+    k = kvec[b] if use_exp else 0.0
+    # series length of the ordinary edges (|c| <= k L_cap), the criterion of _n_terms
+    cc = k * cst[5]
+    nt_fix = 1
+    if cc >= 0.5:
+        nt_fix = int(cst[6])
+    else:
+        while cc >= tab[1, nt_fix]:
+            nt_fix += 1
+    row[0] = cp
+    row[1] = sp
+    row[2] = th
+    row[3] = cst[0] * cp + cst[2] - heave[b] + th * cst[3]
+    row[4] = k
+    row[5] = -cst[0] * sp
+    row[6] = nt_fix + 2
+
+
+def _lean_station_py(geom, stn, cst, tab, row, s, zs_, zxs, flags):  # pragma: no cover - compiled
+    """Station ``s``'s weighted contributions ``(fx, fz, mx, my, mz)`` over ρg, for one row's ``row`` values."""
+    use_exp = (flags & 1) != 0
+    none = (flags & 2) != 0
+    surge = (flags & 4) != 0
+    tilt_arm = (flags & 8) != 0
+    nv = geom.shape[2]
+    cp = row[0]
+    sp = row[1]
+    th = row[2]
+    k = row[4]
+    xi_g = row[5]
+    nt_fix = int(row[6])
+    eps2 = cst[1]
+    ws = th * stn[0, s]
+    ws += row[3]
+    ws += zs_
+    area2 = 0.0
+    mxi6 = 0.0
+    meta = 0.0
+    i0 = 0.0
+    i12 = 0.0
+    i2 = 0.0
+    bw = 0.0
+    bw1 = 0.0
+    y = geom[0, s, 0]
+    z = geom[1, s, 0]
+    xi0 = cp * y - sp * z
+    eta0 = (sp * y + cp * z) - ws
+    b0 = eta0 if not eta0 > 0.0 else 0.0
+    e0 = math.exp(k * b0) if use_exp else 1.0
+    for j in range(1, nv):
+        y = geom[0, s, j]
+        z = geom[1, s, j]
+        xi1 = cp * y - sp * z
+        eta1 = (sp * y + cp * z) - ws
+        b1 = eta1 if not eta1 > 0.0 else 0.0
+        db = b1 - b0
+        r = 0.0
+        if db != 0.0 or none:
+            dv = eta1 - eta0
+            r = (xi1 - xi0) * dv / (dv * dv + eps2)
+        if none:
+            d0 = 1.0 if eta0 > 0.0 else 0.0
+            d1 = 1.0 if eta1 > 0.0 else 0.0
+            sg = d1 - d0
+            if sg != 0.0:
+                xc = xi0 - r * eta0
+                bw += sg * xc
+                bw1 += (sg * xc) * xc
+        if db != 0.0:
+            a0 = xi0 - (eta0 - b0) * r
+            da = r * db
+            a1 = a0 + da
+            q0 = a0 + a1
+            area2 += q0 * db
+            mxi6 += (q0 * a1 + a0 * a0) * db
+            meta += ((a0 * b0 + 0.5 * (a0 * db + da * b0)) + (1.0 / 3.0) * da * db) * db
+            if use_exp:
+                kb1 = k * b1
+                c = kb1 - k * b0
+                ac = abs(c)
+                if ac < 0.5:
+                    if geom[2, s, j] != 0.0:    # long edge: its own series length
+                        nt = 1
+                        while ac >= tab[1, nt]:
+                            nt += 1
+                        nt += 2
+                    else:
+                        nt = nt_fix
+                    # the two series (E_2 and e^c) by four interleaved Horner chains in
+                    # c^4 each, the length rounded up to whole groups of four terms
+                    c2 = c * c
+                    c4 = c2 * c2
+                    top = 4 * ((nt + 3) // 4)
+                    p0 = tab[0, top - 4]
+                    p1 = tab[0, top - 3]
+                    p2 = tab[0, top - 2]
+                    p3 = tab[0, top - 1]
+                    q0 = tab[2, top - 4]
+                    q1 = tab[2, top - 3]
+                    q2 = tab[2, top - 2]
+                    q3 = tab[2, top - 1]
+                    for t in range(top - 8, -1, -4):
+                        p0 = p0 * c4 + tab[0, t]
+                        p1 = p1 * c4 + tab[0, t + 1]
+                        p2 = p2 * c4 + tab[0, t + 2]
+                        p3 = p3 * c4 + tab[0, t + 3]
+                        q0 = q0 * c4 + tab[2, t]
+                        q1 = q1 * c4 + tab[2, t + 1]
+                        q2 = q2 * c4 + tab[2, t + 2]
+                        q3 = q3 * c4 + tab[2, t + 3]
+                    f2 = (p0 + c * p1) + c2 * (p2 + c * p3)
+                    e1 = e0 * ((q0 + c * q1) + c2 * (q2 + c * q3))
+                    f2 = f2 * e0
+                    f1 = (e1 - c * f2) * 0.5
+                    f0 = e1 - c * f1
+                else:
+                    e1 = math.exp(kb1)
+                    inv = 1.0 / c
+                    f0 = (e1 - e0) * inv
+                    f1 = (e1 - f0) * inv
+                    f2 = (e1 - 2.0 * f1) * inv
+                g0 = a0 * f0 + da * f1
+                g1 = a0 * f1 + da * f2
+                i0 += g0 * db
+                i12 += (a0 * g0 + da * g1) * db
+                i2 += (b0 * g0 + db * g1) * db
+                e0 = e1
+        xi0 = xi1
+        eta0 = eta1
+        b0 = b1
+    bw1 = 0.5 * bw1
+    area = 0.5 * area2
+    m_xi = (1.0 / 6.0) * mxi6
+    arm = ws - cst[0] * cp          # height of the surface above G
+    if use_exp:
+        i1 = 0.5 * i12
+        kz = k * zs_
+        if none:
+            ekz = math.exp(kz)
+            alpha = zs_ * ekz
+            gamma = ekz
+        else:
+            alpha = zs_
+            gamma = 1.0 - kz
+        ka = k * alpha
+        fz = area - ka * i0
+        mx = (m_xi - xi_g * area) - ka * (i1 - xi_g * i0)
+        mv = (meta + arm * area) - ka * (i2 + arm * i0)
+    else:
+        i0 = area
+        i1 = m_xi
+        i2 = meta
+        gamma = 1.0
+        alpha = 0.0
+        fz = area
+        mx = m_xi - xi_g * area
+        mv = meta + arm * area
+    P = 0.0
+    if none:
+        P = alpha - zs_
+        fz = fz + P * bw
+        mx = mx + P * (bw1 - xi_g * bw)
+        mv = mv + P * arm * bw
+    W = stn[1, s]
+    c_my = -(fz * stn[2, s])
+    if tilt_arm:
+        c_my -= (th * mv) * W
+    c_fx = 0.0
+    c_mz = 0.0
+    if surge:
+        gi0 = gamma * i0
+        fx = -zxs * gi0
+        myv = -zxs * (gamma * i2 + arm * gi0)
+        mz = zxs * (gamma * (i1 - xi_g * i0))
+        if none:
+            fx = fx - zxs * P * bw
+            myv = myv - zxs * P * arm * bw
+            mz = mz + zxs * P * (bw1 - xi_g * bw)
+        c_fx = fx * W
+        c_mz = mz * W
+        c_my += myv * W
+    return c_fx, fz * W, mx * W, c_my, c_mz
 
 
 def _lean_py(geom, stn, cst, tab, heave, roll, pitch, zeta, zx, kvec, flags, out):  # pragma: no cover - compiled
@@ -442,201 +632,32 @@ def _lean_py(geom, stn, cst, tab, heave, roll, pitch, zeta, zx, kvec, flags, out
     edge ``j-1 → j`` is long; ``stn`` (4, S): ``x - x_ref``, quadrature weights, weights ×
     ``(x - x_G)``, ``x - x_G`` [m]; ``cst``: ``KG, eps², d_G - KG, x_ref - x_G, ρg, L_cap,
     _J_FAST``; ``tab`` (3, 4n): series coefficients of ``E_2``, ``c_terms``, ``1/j!``; ``flags``: bits
-    ``_USE_EXP, _NONE, _SURGE, _TILT, _WAVY`` (ζ added to the level).
+    ``_USE_EXP, _NONE, _SURGE, _TILT, _WAVY`` (ζ added to the level). One thread; the stations'
+    contributions (:func:`_lean_station_py`) summed in station order, as :func:`_lean_par_py`.
     """
     use_exp = (flags & 1) != 0
-    none = (flags & 2) != 0
     surge = (flags & 4) != 0
-    tilt_arm = (flags & 8) != 0
     wavy = (flags & 16) != 0
     nb = heave.shape[0]
     ns = geom.shape[1]
-    nv = geom.shape[2]
-    kg = cst[0]
-    eps2 = cst[1]
-    dgk = cst[2]
-    xrl = cst[3]
     rg = cst[4]
-    lcap = cst[5]
-    n_j = int(cst[6])               # _J_FAST: terms for |c| < 0.5
+    row = np.empty(_ROW)
     total = 0.0
     for b in range(nb):
-        cp = np.cos(roll[b])
-        sp = np.sin(roll[b])
-        th = pitch[b]
-        lvl = kg * cp + dgk - heave[b] + th * xrl
-        k = kvec[b] if use_exp else 0.0
-        xi_g = -kg * sp
-        v_g = kg * cp
-        # series length of the ordinary edges (|c| <= k L_cap), the criterion of _n_terms
-        cc = k * lcap
-        nt_fix = 1
-        if cc >= 0.5:
-            nt_fix = n_j
-        else:
-            while cc >= tab[1, nt_fix]:
-                nt_fix += 1
-        nt_fix += 2
+        _lean_row(cst, tab, heave, roll, pitch, kvec, b, use_exp, row)
         t_fx = 0.0
         t_fz = 0.0
         t_mx = 0.0
         t_my = 0.0
         t_mz = 0.0
         for s in range(ns):
-            ws = th * stn[0, s]
-            ws += lvl
-            zs_ = 0.0
-            if wavy:
-                zs_ = zeta[b, s]
-                ws += zs_
-            area2 = 0.0
-            mxi6 = 0.0
-            meta = 0.0
-            i0 = 0.0
-            i12 = 0.0
-            i2 = 0.0
-            bw = 0.0
-            bw1 = 0.0
-            y = geom[0, s, 0]
-            z = geom[1, s, 0]
-            xi0 = cp * y - sp * z
-            eta0 = (sp * y + cp * z) - ws
-            b0 = eta0 if not eta0 > 0.0 else 0.0
-            e0 = np.exp(k * b0) if use_exp else 1.0
-            for j in range(1, nv):
-                y = geom[0, s, j]
-                z = geom[1, s, j]
-                xi1 = cp * y - sp * z
-                eta1 = (sp * y + cp * z) - ws
-                b1 = eta1 if not eta1 > 0.0 else 0.0
-                db = b1 - b0
-                r = 0.0
-                if db != 0.0 or none:
-                    dv = eta1 - eta0
-                    r = (xi1 - xi0) * dv / (dv * dv + eps2)
-                if none:
-                    d0 = 1.0 if eta0 > 0.0 else 0.0
-                    d1 = 1.0 if eta1 > 0.0 else 0.0
-                    sg = d1 - d0
-                    if sg != 0.0:
-                        xc = xi0 - r * eta0
-                        bw += sg * xc
-                        bw1 += (sg * xc) * xc
-                if db != 0.0:
-                    a0 = xi0 - (eta0 - b0) * r
-                    da = r * db
-                    a1 = a0 + da
-                    q0 = a0 + a1
-                    area2 += q0 * db
-                    mxi6 += (q0 * a1 + a0 * a0) * db
-                    meta += ((a0 * b0 + 0.5 * (a0 * db + da * b0)) + (1.0 / 3.0) * da * db) * db
-                    if use_exp:
-                        kb1 = k * b1
-                        c = kb1 - k * b0
-                        ac = abs(c)
-                        if ac < 0.5:
-                            if geom[2, s, j] != 0.0:    # long edge: its own series length
-                                nt = 1
-                                while ac >= tab[1, nt]:
-                                    nt += 1
-                                nt += 2
-                            else:
-                                nt = nt_fix
-                            # the two series (E_2 and e^c) by four interleaved Horner chains in
-                            # c^4 each, the length rounded up to whole groups of four terms
-                            c2 = c * c
-                            c4 = c2 * c2
-                            top = 4 * ((nt + 3) // 4)
-                            p0 = tab[0, top - 4]
-                            p1 = tab[0, top - 3]
-                            p2 = tab[0, top - 2]
-                            p3 = tab[0, top - 1]
-                            q0 = tab[2, top - 4]
-                            q1 = tab[2, top - 3]
-                            q2 = tab[2, top - 2]
-                            q3 = tab[2, top - 1]
-                            for t in range(top - 8, -1, -4):
-                                p0 = p0 * c4 + tab[0, t]
-                                p1 = p1 * c4 + tab[0, t + 1]
-                                p2 = p2 * c4 + tab[0, t + 2]
-                                p3 = p3 * c4 + tab[0, t + 3]
-                                q0 = q0 * c4 + tab[2, t]
-                                q1 = q1 * c4 + tab[2, t + 1]
-                                q2 = q2 * c4 + tab[2, t + 2]
-                                q3 = q3 * c4 + tab[2, t + 3]
-                            f2 = (p0 + c * p1) + c2 * (p2 + c * p3)
-                            e1 = e0 * ((q0 + c * q1) + c2 * (q2 + c * q3))
-                            f2 = f2 * e0
-                            f1 = (e1 - c * f2) * 0.5
-                            f0 = e1 - c * f1
-                        else:
-                            e1 = np.exp(kb1)
-                            inv = 1.0 / c
-                            f0 = (e1 - e0) * inv
-                            f1 = (e1 - f0) * inv
-                            f2 = (e1 - 2.0 * f1) * inv
-                        g0 = a0 * f0 + da * f1
-                        g1 = a0 * f1 + da * f2
-                        i0 += g0 * db
-                        i12 += (a0 * g0 + da * g1) * db
-                        i2 += (b0 * g0 + db * g1) * db
-                        e0 = e1
-                xi0 = xi1
-                eta0 = eta1
-                b0 = b1
-            bw1 = 0.5 * bw1
-            area = 0.5 * area2
-            m_xi = (1.0 / 6.0) * mxi6
-            arm = ws - v_g
-            if use_exp:
-                i1 = 0.5 * i12
-                kz = k * zs_
-                if none:
-                    ekz = np.exp(kz)
-                    alpha = zs_ * ekz
-                    gamma = ekz
-                else:
-                    alpha = zs_
-                    gamma = 1.0 - kz
-                ka = k * alpha
-                fz = area - ka * i0
-                mx = (m_xi - xi_g * area) - ka * (i1 - xi_g * i0)
-                mv = (meta + arm * area) - ka * (i2 + arm * i0)
-            else:
-                i0 = area
-                i1 = m_xi
-                i2 = meta
-                gamma = 1.0
-                alpha = 0.0
-                fz = area
-                mx = m_xi - xi_g * area
-                mv = meta + arm * area
-            P = 0.0
-            if none:
-                P = alpha - zs_
-                fz = fz + P * bw
-                mx = mx + P * (bw1 - xi_g * bw)
-                mv = mv + P * arm * bw
-            W = stn[1, s]
-            t_fz += fz * W
-            t_mx += mx * W
-            t_my -= fz * stn[2, s]
-            if tilt_arm:
-                mv = th * mv
-                t_my -= mv * W
-            if surge:
-                zxs = zx[b, s]
-                gi0 = gamma * i0
-                fx = -zxs * gi0
-                myv = -zxs * (gamma * i2 + arm * gi0)
-                mz = zxs * (gamma * (i1 - xi_g * i0))
-                if none:
-                    fx = fx - zxs * P * bw
-                    myv = myv - zxs * P * arm * bw
-                    mz = mz + zxs * P * (bw1 - xi_g * bw)
-                t_fx += fx * W
-                t_mz += mz * W
-                t_my += myv * W
+            c_fx, c_fz, c_mx, c_my, c_mz = _lean_station(geom, stn, cst, tab, row, s, zeta[b, s] if wavy else 0.0,
+                                                         zx[b, s] if surge else 0.0, flags)
+            t_fx += c_fx
+            t_fz += c_fz
+            t_mx += c_mx
+            t_my += c_my
+            t_mz += c_mz
         out[0, b] = t_fx * rg
         out[1, b] = t_fz * rg
         out[2, b] = t_mx * rg
@@ -646,6 +667,55 @@ def _lean_py(geom, stn, cst, tab, heave, roll, pitch, zeta, zx, kvec, flags, out
     return total
 
 
+def _lean_par_py(geom, stn, cst, tab, heave, roll, pitch, zeta, zx, kvec, flags, out, rows, work):  # pragma: no cover - compiled
+    """:func:`_lean_py` with the (row, station) pairs split among threads (numba ``prange``).
+
+    ``rows`` (batch, 7) and ``work`` (batch × S, 5) are scratch. Each pair's contribution is
+    computed by :func:`_lean_station_py` alone and the sums run afterwards in station order on
+    one thread, so the result is bit for bit that of :func:`_lean_py` for any thread count.
+    """
+    use_exp = (flags & 1) != 0
+    surge = (flags & 4) != 0
+    wavy = (flags & 16) != 0
+    nb = heave.shape[0]
+    ns = geom.shape[1]
+    rg = cst[4]
+    for b in range(nb):
+        _lean_row(cst, tab, heave, roll, pitch, kvec, b, use_exp, rows[b])
+    for i in _prange(nb * ns):
+        b = i // ns
+        s = i - b * ns
+        c = _lean_station(geom, stn, cst, tab, rows[b], s, zeta[b, s] if wavy else 0.0, zx[b, s] if surge else 0.0,
+                          flags)
+        work[i, 0] = c[0]
+        work[i, 1] = c[1]
+        work[i, 2] = c[2]
+        work[i, 3] = c[3]
+        work[i, 4] = c[4]
+    total = 0.0
+    for b in range(nb):
+        t_fx = 0.0
+        t_fz = 0.0
+        t_mx = 0.0
+        t_my = 0.0
+        t_mz = 0.0
+        for s in range(ns):
+            i = b * ns + s
+            t_fx += work[i, 0]
+            t_fz += work[i, 1]
+            t_mx += work[i, 2]
+            t_my += work[i, 3]
+            t_mz += work[i, 4]
+        out[0, b] = t_fx * rg
+        out[1, b] = t_fz * rg
+        out[2, b] = t_mx * rg
+        out[3, b] = t_my * rg
+        out[4, b] = t_mz * rg
+        total += (out[0, b] + out[1, b]) + (out[2, b] + out[3, b]) + out[4, b]
+    return total
+
+
+_prange = range
 try:
     if os.environ.get("ROLLKIT_NO_NUMBA", "").strip().lower() in ("1", "true", "yes", "on"):
         raise ImportError("ROLLKIT_NO_NUMBA set")
@@ -653,9 +723,17 @@ try:
 except ImportError:   # the NumPy reference path only
     _kernel = None
     _lean = None
+    _lean_par = None
 else:
     _kernel = _numba.njit(cache=True, fastmath=False, error_model="numpy", nogil=True)(_kernel_py)
-    _lean = _numba.njit(cache=True, fastmath=False, error_model="numpy", nogil=True)(_lean_py)
+    # the lean kernel with fused multiply-adds ("contract": ~1.2x fewer microseconds, ~1e-15 relative
+    # per call; no reassociation, so the order of the sums stays the reference's)
+    _lean_station = _numba.njit(cache=True, fastmath={"contract"}, error_model="numpy", nogil=True)(_lean_station_py)
+    _lean_row = _numba.njit(cache=True, error_model="numpy", nogil=True)(_lean_row_py)
+    _lean = _numba.njit(cache=True, fastmath={"contract"}, error_model="numpy", nogil=True)(_lean_py)
+    _prange = _numba.prange   # resolved when _lean_par compiles (plain range without numba)
+    _lean_par = _numba.njit(cache=True, fastmath={"contract"}, error_model="numpy", nogil=True,
+                            parallel=True)(_lean_par_py)
 
 _FAST = _kernel is not None   # module switch (tests flip it to compare with the NumPy path)
 #: forces_array by the lean kernel (:func:`_lean_py`); False: by :func:`_kernel_py` (its reference)
