@@ -278,6 +278,13 @@ def _entire_table() -> np.ndarray:
     return np.ascontiguousarray(coef.T)
 
 
+@lru_cache(maxsize=1)
+def _entire_table_by_centre() -> np.ndarray:
+    """:func:`_entire_table` transposed, ``(n_centres, order+1)``: the compiled assembly reads all the
+    coefficients of one centre in a row (3 cache lines instead of 12)."""
+    return np.ascontiguousarray(_entire_table().T)
+
+
 def _entire_E(u: np.ndarray) -> np.ndarray:
     """``E(u) = e^u (E1(u) + ln u)`` for ``-40.5 <= Re u <= 0``, ``|Im u| <= 40.5``."""
     coef = _entire_table()
@@ -402,6 +409,11 @@ def _cmul(a: complex, b: complex) -> complex:
     return complex(a.real * b.real - a.imag * b.imag, a.real * b.imag + a.imag * b.real)
 
 
+def _fma(a: float, b: float, c: float) -> float:
+    """``a * b + c``, the real part of :func:`_cmul` (fused where NumPy's product is)."""
+    return a * b + c
+
+
 def _cdiv(a: complex, b: complex) -> complex:
     """``a / b`` as NumPy's complex quotient (Smith's algorithm, by the reciprocal)."""
     ar, ai, br, bi = a.real, a.imag, b.real, b.imag
@@ -452,14 +464,14 @@ def _assemble_set_py(K: np.ndarray, P: np.ndarray, nc: np.ndarray, Qc: np.ndarra
     Qc : (2, n_s, nn) conjugated nodes; w, logw : (2, n_s, M, nn) ``i (P - conj Q)`` and its
     logarithm; e : (2, n_s, nn-1) panel unit tangents; ps, dsn : (2, n_s, M, nn-1) Rankine
     potential and normal derivative (:func:`_static_influence`); coef, span : the Taylor
-    table of :func:`_entire_table` and :data:`_TABLE_SPAN`; A_s, A_a : (n_s, n_w, M, M) and
+    table by centre (:func:`_entire_table_by_centre`, (n_centres, order+1)) and :data:`_TABLE_SPAN`; A_s, A_a : (n_s, n_w, M, M) and
     G_s, G_a : (n_s, n_w, n_body, M) complex outputs (written in place).
     """
     n_s, M = P.shape
     n_w = K.size
     nn = Qc.shape[2]
     n_pan = nn - 1
-    order = coef.shape[0] - 1
+    order = coef.shape[1] - 1
     two_pi = 2.0 * np.pi
     eQ = np.empty((2, nn), np.complex128)
     F = np.empty((2, nn), np.complex128)
@@ -470,13 +482,17 @@ def _assemble_set_py(K: np.ndarray, P: np.ndarray, nc: np.ndarray, Qc: np.ndarra
     facs = np.empty((2, n_pan), np.complex128)
     acc = np.empty(2 * nn, np.complex128)
     term = np.empty(2 * nn, np.complex128)
-    tt = np.empty(2 * nn, np.complex128)
     lms = np.empty(2 * nn, np.complex128)
     rat = np.empty(2 * nn)
     scl = np.empty(2 * nn)
     wide = np.empty(2 * nn, np.bool_)
     neg = np.empty(2 * nn, np.bool_)
-    idx = np.empty(2 * nn, np.intp)
+    accr = np.empty(2 * nn)
+    acci = np.empty(2 * nn)
+    ttr = np.empty(2 * nn)
+    tti = np.empty(2 * nn)
+    cbr = np.empty((order + 1, 2 * nn))
+    cbi = np.empty((order + 1, 2 * nn))
     small = np.empty(2 * nn, np.intp)
     big = np.empty(2 * nn, np.intp)
     for s in range(n_s):
@@ -533,15 +549,28 @@ def _assemble_set_py(K: np.ndarray, P: np.ndarray, nc: np.ndarray, Qc: np.ndarra
                             cr = np.rint(vr)
                             ci = np.rint(vi)
                             ix = int(cr + span) * (span + 1) + int(ci)
-                            idx[m] = ix
-                            tt[m] = complex(vr - cr, vi - ci)
-                            acc[m] = coef[order, ix]
+                            # the centre's coefficients copied to contiguous real and imaginary
+                            # rows: the Horner loop below then runs over plain arrays (SIMD)
+                            for kk in range(order + 1):
+                                cb = coef[ix, kk]
+                                cbr[kk, n_sm] = cb.real
+                                cbi[kk, n_sm] = cb.imag
+                            ttr[n_sm] = vr - cr
+                            tti[n_sm] = vi - ci
                             small[n_sm] = m
                             n_sm += 1
+                # acc = acc t + c_k, the product written out as _cmul's (same rounding)
+                for a in range(n_sm):
+                    accr[a] = cbr[order, a]
+                    acci[a] = cbi[order, a]
                 for kk in range(order - 1, -1, -1):
                     for a in range(n_sm):
-                        m = small[a]
-                        acc[m] = _cmul(acc[m], tt[m]) + coef[kk, idx[m]]
+                        ar = accr[a]
+                        ai = acci[a]
+                        br = ttr[a]
+                        bi = tti[a]
+                        accr[a] = _fma(ar, br, -(ai * bi)) + cbr[kk, a]
+                        acci[a] = _fma(ar, bi, ai * br) + cbi[kk, a]
                 for n in range(1, 18):
                     for a in range(n_bg):
                         m = big[a]
@@ -551,7 +580,7 @@ def _assemble_set_py(K: np.ndarray, P: np.ndarray, nc: np.ndarray, Qc: np.ndarra
                     m = small[a]
                     h = m // nn
                     q = m - h * nn
-                    v = acc[m].conjugate() if neg[m] else acc[m]
+                    v = complex(accr[a], -acci[a]) if neg[m] else complex(accr[a], acci[a])
                     Fq = v - _cmul(eu[h, q], lms[m])
                     F[h, q] = Fq
                     Psi[h, q] = Fq + lms[m]
@@ -625,8 +654,10 @@ def _compile_assembly():
         def cmul_fma(a, b):
             return complex(fma(a.real, b.real, -(a.imag * b.imag)), fma(a.real, b.imag, a.imag * b.real))
         g["_cmul"] = jit(cmul_fma)
+        g["_fma"] = fma
     else:
         g["_cmul"] = jit(_cmul)
+        g["_fma"] = jit(_fma)
     g["_cdiv"] = jit(_cdiv)
     g["_cdiv_pre"] = jit(_cdiv_pre)
     return jit(_assemble_set_py)
@@ -727,7 +758,7 @@ def _assemble_fast(K: np.ndarray, P_all: np.ndarray, nc_all: np.ndarray, panel_s
     A_a = np.empty_like(A_s)
     G_s = np.empty((n_s, n_w, N, M), complex)
     G_a = np.empty_like(G_s)
-    coef = _entire_table()
+    coef = _entire_table_by_centre()
     col = 0
     for k, ps in enumerate(panel_sets):
         _ASSEMBLE(K, P_all, nc_all, ps.Qc, ps.w, ps.logw, ps.e, ps.ps, ps.dsn, coef, _TABLE_SPAN, N,
@@ -825,11 +856,24 @@ def _solve_assembled(omega: np.ndarray, K: np.ndarray, A_s: np.ndarray, A_a: np.
 
 
 def _threads() -> int:
-    """Threads of the compiled path: ``OMP_NUM_THREADS`` when set (e.g. 1 under parallel test
-    workers), else the number of CPUs."""
+    """Threads of the compiled path.
+
+    ``OMP_NUM_THREADS``, else ``NUMBA_NUM_THREADS`` when set (a valid positive integer); else one
+    inside a pytest-xdist worker (``PYTEST_XDIST_WORKER``: the workers already share the CPUs);
+    else the CPUs this process may run on.
+    """
+    for name in ("OMP_NUM_THREADS", "NUMBA_NUM_THREADS"):
+        try:
+            n = int(os.environ.get(name, "").strip() or 0)
+        except ValueError:
+            n = 0
+        if n > 0:
+            return n
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        return 1
     try:
-        return max(1, int(os.environ.get("OMP_NUM_THREADS", "") or (os.cpu_count() or 1)))
-    except ValueError:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):
         return max(1, os.cpu_count() or 1)
 
 
