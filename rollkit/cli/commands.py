@@ -232,6 +232,10 @@ def _flag(dest: str) -> str:
     return "--" + dest.replace("_", "-")
 
 
+#: flags of an irregular sea (``simulate --sea``, rollkit.cli.seas)
+_SEA_ONLY = ("hs_m", "tp_s", "gamma", "components", "seed", "spreading_s")
+
+
 def _simulate_dispatch(args: argparse.Namespace) -> int:
     """``simulate``: the Mathieu rung with ``--model``, the hull rungs with ``--ship``."""
     if args.model and args.ship:
@@ -240,12 +244,23 @@ def _simulate_dispatch(args: argparse.Namespace) -> int:
     if not args.model and not args.ship:
         raise ValueError("expected --ship SHIP.json (gz/3dof/6dof hull rungs) or --model MODEL.json "
                          "(1-DOF Mathieu rung)")
+    sea_flags = [_flag(d) for d in _SEA_ONLY if getattr(args, d, None) is not None]
     if args.ship:
         wrong = [_flag(d) for d in _MATHIEU_ONLY if getattr(args, d) is not None]
         if wrong:
             raise ValueError(f"{wrong[0]} belongs to the Mathieu rung (--model); with --ship give the wave as "
                              "--wave-height-m H with --wave-length-m L or --wave-period-s T")
+        if args.sea is not None:   # an irregular sea (rollkit.cli.seas)
+            import rollkit.cli.seas as seas
+
+            return seas.simulate_sea_command(args)
+        if sea_flags:
+            raise ValueError(f"{sea_flags[0]} describes an irregular sea: give it with --sea jonswap|pierson-moskowitz"
+                             "|FILE.csv")
         return _simulate_ship(args)
+    if args.sea is not None or sea_flags:
+        raise ValueError(f"{'--sea' if args.sea is not None else sea_flags[0]}: irregular seas run on the hull "
+                         "rungs (--ship SHIP.json), not on the Mathieu rung (--model)")
     wrong = [_flag(d) for d in _SHIP_ONLY if getattr(args, d) is not None]
     if wrong:
         raise ValueError(f"{wrong[0]} belongs to the hull rungs (--ship SHIP.json), not to --model")
@@ -1113,7 +1128,13 @@ def build_parser() -> argparse.ArgumentParser:
                      help="no progress bar (it shows on a terminal for runs longer than a few seconds)")
     _add_record_options(sim, what="decay records")
     sim.add_argument("--json", action="store_true", help="print one JSON object")
+    import rollkit.cli.seas as seas
+
+    seas.add_sea_arguments(sim)
     sim.set_defaults(func=_simulate_dispatch)
+
+    sst = seas.add_sea_state_parser(sub)
+    _add_record_options(sst, what="decay records")
 
     swp = sub.add_parser("sweep", help="hull runs over a grid of wave lengths, heights, speeds and headings "
                          "(dask.distributed; resumable)")

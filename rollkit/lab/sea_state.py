@@ -1,0 +1,187 @@
+"""Short-term statistics of parametric roll in a sea state, and maps of them.
+
+:func:`sea_state` runs ``R`` realisations of one sea state (seeds ``seed, seed + 1, ...``) with
+:func:`rollkit.dynamics.sea_runs.simulate_sea`, in batches on a dask cluster (the sweep's:
+:func:`rollkit.lab.sweep.connect`) or in this process, and summarises them with
+:func:`rollkit.analysis.roll_statistics.sea_state_statistics`: the probability per hour of a
+roll beyond 25°, 30°, 40° with its confidence interval, the PDF of the roll amplitude, the
+largest roll of each realisation. :func:`sea_state_map` repeats it over a grid of Hs × Tp (or
+speed × heading), one realisation batch per cell, sharing the radiation model of each speed.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass
+
+import numpy as np
+import xarray as xr
+
+from rollkit.analysis.roll_statistics import DEFAULT_LEVELS_DEG, sea_state_statistics
+from rollkit.core.seas import irregular_sea
+from rollkit.core.spectra import Spectrum, jonswap, pierson_moskowitz, read_spectrum
+from rollkit.hydrodynamics.retardation import RadiationModel
+from rollkit.ship import Ship
+
+__all__ = ["SeaSpec", "sea_state", "sea_state_map", "spectrum_for"]
+
+#: spectrum names of :func:`spectrum_for` (anything else is read as a file)
+SPECTRA = ("jonswap", "pierson-moskowitz", "pm", "ittc")
+
+
+def spectrum_for(name: str, hs_m: float | None = None, tp_s: float | None = None, gamma: float = 3.3) -> Spectrum:
+    """The spectrum of a CLI-style name: ``jonswap`` (Hs, Tp, γ), ``pierson-moskowitz``/``pm``/``ittc``
+    (Hs, Tp; Tp omitted: fully developed) or the path of a spectrum file (:func:`read_spectrum`)."""
+    key = str(name).lower()
+    if key in SPECTRA:
+        if hs_m is None:
+            raise ValueError(f"the {name} spectrum needs Hs (--hs-m)")
+        if key == "jonswap":
+            if tp_s is None:
+                raise ValueError("the jonswap spectrum needs Tp (--tp-s)")
+            return jonswap(hs_m, tp_s, gamma)
+        return pierson_moskowitz(hs_m, tp_s)
+    if hs_m is not None or tp_s is not None:
+        raise ValueError(f"--sea {name}: a spectrum file defines its own Hs and Tp; --hs-m/--tp-s do nothing with it")
+    return read_spectrum(name)
+
+
+@dataclass(frozen=True)
+class SeaSpec:
+    """What a sea-state run holds fixed besides the sea (the run settings)."""
+
+    rung: str = "gz"
+    roll_damping: str = "ikeda"
+    duration_s: float = 10800.0
+    components: int = 200
+    heading_rad: float = 0.0
+    speed_m_s: float = 0.0
+    spreading_s: float | None = None
+    roll0_rad: float = math.radians(2.0)
+    dt_s: float | None = None
+    settle_s: float = 300.0
+    coefficients: dict | None = None
+
+
+def _batch(ship: Ship, spectrum: Spectrum, spec: SeaSpec, seeds: Sequence[int], rad: RadiationModel) -> list[tuple]:
+    """Run the realisations of ``seeds``; ``(time, roll, capsized, capsize_time)`` each (float32 roll)."""
+    from rollkit.dynamics.sea_runs import simulate_sea
+
+    seas = [irregular_sea(spectrum, components=spec.components, seed=s, heading_rad=spec.heading_rad,
+                          spreading_s=spec.spreading_s) for s in seeds]
+    ds = simulate_sea(ship, seas, rung=spec.rung, roll_damping=spec.roll_damping, coefficients=spec.coefficients,
+                      speed_m_s=spec.speed_m_s, duration_s=spec.duration_s, dt_s=spec.dt_s, roll0_rad=spec.roll0_rad,
+                      radiation_model=rad)
+    t = ds["time"].values
+    cap = float(ds.attrs["capsize_angle_rad"])
+    return [(t, ds["roll"].values[i], bool(ds["capsized"].values[i]), float(ds["capsize_time"].values[i]), cap,
+             ds.attrs) for i in range(len(seeds))]
+
+
+def _run_batches(ship, spectrum, spec, seeds, rad, scheduler, workers, batch):
+    groups = [list(seeds[i:i + batch]) for i in range(0, len(seeds), batch)]
+    if scheduler == "synchronous" or len(groups) == 1:
+        return [r for g in groups for r in _batch(ship, spectrum, spec, g, rad)]
+    from rollkit.lab import sweep
+
+    client = scheduler if not isinstance(scheduler, (str, type(None))) else sweep.connect(scheduler, workers)
+    try:
+        futures = client.map(_batch, [ship] * len(groups), [spectrum] * len(groups), [spec] * len(groups), groups,
+                             [rad] * len(groups), pure=False)
+        return [r for f in client.gather(futures) for r in f]
+    finally:
+        if client is not scheduler:
+            sweep.disconnect(client)
+
+
+def sea_state(ship: Ship, spectrum: Spectrum, *, realisations: int = 20, seed: int = 1, spec: SeaSpec = SeaSpec(),
+              levels_deg: Sequence[float] = DEFAULT_LEVELS_DEG, radiation_model: RadiationModel | None = None,
+              scheduler=None, workers: int = 2, batch: int | None = None, confidence: float = 0.95) -> xr.Dataset:
+    """Short-term roll statistics of ``realisations`` runs of a sea state (module docstring).
+
+    Parameters
+    ----------
+    ship, spectrum
+        The ship and the sea's spectrum.
+    realisations, seed
+        Number of realisations and the first seed (realisation ``i`` has seed ``seed + i``).
+    spec
+        Rung, damping, duration, components, heading, speed, spreading, start, step and the
+        start-up part left out of the statistics (``settle_s``).
+    levels_deg
+        Exceedance levels [deg].
+    radiation_model
+        Built from the ship at the speed when absent.
+    scheduler, workers
+        ``"synchronous"``: in this process; None/``"local"``: a local cluster of ``workers``
+        processes; an address or a ``distributed.Client``: that cluster.
+    batch
+        Realisations per task (default: spread over the workers).
+
+    Returns
+    -------
+    xarray.Dataset
+        :func:`~rollkit.analysis.roll_statistics.sea_state_statistics` plus the sea state's
+        parameters in the attributes (``hs_m``, ``tp_s``, spectrum, seeds, the run settings).
+    """
+    n = int(realisations)
+    if n < 1:
+        raise ValueError(f"realisations must be >= 1, got {realisations!r}")
+    rad = radiation_model if radiation_model is not None else RadiationModel.from_ship(ship, spec.speed_m_s)
+    seeds = [int(seed) + i for i in range(n)]
+    b = int(batch) if batch else max(1, math.ceil(n / max(1, int(workers)) / 2))
+    recs = _run_batches(ship, spectrum, spec, seeds, rad, scheduler, workers, b)
+    cap = recs[0][4]
+    ds = sea_state_statistics([r[:4] for r in recs], capsize_angle_rad=cap, levels_deg=levels_deg,
+                              settle_s=spec.settle_s, confidence=confidence)
+    attrs = recs[0][5]
+    ds = ds.assign(seed=("realisation", seeds))
+    ds["seed"].attrs.update(units="1", long_name="seed of the realisation")
+    settings = {k: ("none" if v is None else v) for k, v in asdict(spec).items() if k != "coefficients"}
+    ds.attrs.update({"ship": ship.name, "spectrum": spectrum.name,
+                     **{f"spectrum_{k}": v for k, v in spectrum.parameters.items()},
+                     **{f"run_{k}": v for k, v in settings.items()},
+                     "rung_detail": attrs.get("rung", spec.rung), "damping": attrs.get("damping", spec.roll_damping),
+                     "dt_s": attrs.get("dt_s"), "natural_roll_period_s": attrs.get("natural_roll_period_s"),
+                     "data": "synthetic: simulated realisations of a model sea on the reconstructed hull"})
+    return ds
+
+
+def sea_state_map(ship: Ship, *, hs_m: Sequence[float], tp_s: Sequence[float], spectrum: str = "jonswap",
+                  gamma: float = 3.3, realisations: int = 5, seed: int = 1, spec: SeaSpec = SeaSpec(),
+                  levels_deg: Sequence[float] = DEFAULT_LEVELS_DEG, radiation_model: RadiationModel | None = None,
+                  scheduler="synchronous", workers: int = 2) -> xr.Dataset:
+    """The probability per hour of exceeding each level over a grid of Hs × Tp.
+
+    Every cell uses the same seeds (common random numbers: differences between cells are the sea
+    state's, not the draw's). Returns ``probability_per_hour`` (with ``_lower``/``_upper``) and
+    ``largest_roll_median`` over ``(hs, tp, level)``.
+    """
+    rad = radiation_model if radiation_model is not None else RadiationModel.from_ship(ship, spec.speed_m_s)
+    hs, tp = [float(x) for x in hs_m], [float(x) for x in tp_s]
+    lev = len(levels_deg)
+    out = {k: np.full((len(hs), len(tp), lev), np.nan) for k in
+           ("probability_per_hour", "probability_per_hour_lower", "probability_per_hour_upper")}
+    largest = np.full((len(hs), len(tp)), np.nan)
+    for i, h in enumerate(hs):
+        for j, t in enumerate(tp):
+            ds = sea_state(ship, spectrum_for(spectrum, h, t, gamma), realisations=realisations, seed=seed, spec=spec,
+                           levels_deg=levels_deg, radiation_model=rad, scheduler=scheduler, workers=workers)
+            for k in out:
+                out[k][i, j] = ds[k].values
+            largest[i, j] = float(np.median(ds["largest_roll"].values))
+    res = xr.Dataset({k: (("hs", "tp", "level"), v) for k, v in out.items()},
+                     coords={"hs": hs, "tp": tp, "level": np.radians(np.asarray(levels_deg, float))})
+    res["largest_roll_median"] = (("hs", "tp"), largest)
+    meta = {"probability_per_hour": ("1", "probability of a roll beyond the level in an hour"),
+            "probability_per_hour_lower": ("1", "lower confidence bound of the probability per hour"),
+            "probability_per_hour_upper": ("1", "upper confidence bound of the probability per hour"),
+            "largest_roll_median": ("rad", "median over realisations of the largest roll"),
+            "hs": ("m", "significant wave height"), "tp": ("s", "spectral peak period"),
+            "level": ("rad", "roll level")}
+    for k, (u, ln) in meta.items():
+        res[k].attrs.update(units=u, long_name=ln)
+    res.attrs.update(ship=ship.name, spectrum=spectrum, realisations=int(realisations), seed=int(seed),
+                     data="synthetic: simulated realisations of model seas on the reconstructed hull")
+    return res
