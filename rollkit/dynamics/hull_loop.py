@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 import os
+import time
 
 import numpy as np
 
@@ -302,6 +303,58 @@ PARALLEL: bool | None = None
 _ONE = ("1",)
 
 
+# Which kernel a block uses, per batch size, when threads are allowed: the one with the lower
+# recent time per step. The threaded kernel synchronises its threads four times a step; on an idle
+# machine that costs a few microseconds, on a loaded one a descheduled thread stalls every stage
+# (measured: 12-60 ms a step instead of 0.4 ms on a 2-core machine at load 7-8). So the threaded
+# kernel runs only while the 1-minute load average leaves a core free, in pieces of _PAR_STEPS
+# steps, each timed: as soon as a piece is slower per step than the one-thread kernel's last
+# block, the block finishes on one thread and the next try waits twice as many blocks as the last
+# (at most _PROBE_MAX). The choice never changes a number: the two kernels agree bit for bit.
+_PAR_STEPS = 10
+_PROBE_MAX = 64
+_TIMES: dict[int, list] = {}
+
+
+def _run(args: tuple, s0: int, s1: int, par: bool) -> tuple[int, int, float]:
+    t0 = time.perf_counter()
+    step, status = _BLOCK(s0, s1, *args, par)
+    return step, status, (time.perf_counter() - t0) / max(step - s0, 1)
+
+
+def _idle_core() -> bool:
+    try:
+        load = os.getloadavg()[0]
+    except (AttributeError, OSError):
+        return True
+    return load < threads() - 0.5
+
+
+def _blocks(args: tuple, s0: int, s1: int, nb: int) -> tuple[int, int]:
+    """Steps ``s0 .. s1 - 1`` with the kernel choice described above (``args``: :func:`_block_py`'s middle)."""
+    if PARALLEL is not None or threads() < 2:
+        step, status, _ = _run(args, s0, s1, threads() > 1)
+        return step, status
+    rec = _TIMES.setdefault(nb, [math.inf, 0, 1])   # one-thread s/step; blocks since the last try; interval
+    rec[1] += 1
+    if rec[0] != math.inf and rec[1] >= rec[2] and _idle_core():
+        rec[1] = 0
+        while s0 < s1:
+            end = min(s1, s0 + _PAR_STEPS)
+            step, status, per = _run(args, s0, end, True)
+            if step < end or status != DONE:
+                return step, status
+            s0 = end
+            if per >= rec[0]:   # lost: one thread for the rest, and a longer wait before the next try
+                rec[2] = min(2 * rec[2], _PROBE_MAX)
+                break
+        else:
+            rec[2] = 1
+            return s1, DONE
+    step, status, rec[0] = _run(args, s0, s1, False)
+    return step, status
+
+
 def threads() -> int:
     """Threads :func:`hull_block` gives the pressure kernel: 1 (the one-thread kernel) or numba's count.
 
@@ -373,11 +426,10 @@ def hull_block(s0: int, s1: int, dt: float, act: np.ndarray, roll_i: int, qa: np
         monitor._d = np.ascontiguousarray(monitor._d, dtype=float)
     if not (monitor._count.flags.c_contiguous and monitor._count.dtype == np.int64):
         monitor._count = np.ascontiguousarray(monitor._count, dtype=np.int64)
-    step, status = _BLOCK(int(s0), int(s1), float(dt), act, int(roll_i), qa, va, traj, int(stride), alive,
-                          capsized, capsize_t, monitor._d, monitor._count, int(steps.SAWTOOTH_STEPS),
-                          float(steps.SAWTOOTH_FLOOR), float(monitor.capsize_rad), consts, wave, dm,
-                          memory is not None, buf, ptr, cols, w2, bool(uses), mu_prev, have_prev,
-                          threads() > 1)
+    args = (float(dt), act, int(roll_i), qa, va, traj, int(stride), alive, capsized, capsize_t, monitor._d,
+            monitor._count, int(steps.SAWTOOTH_STEPS), float(steps.SAWTOOTH_FLOOR), float(monitor.capsize_rad),
+            consts, wave, dm, memory is not None, buf, ptr, cols, w2, bool(uses), mu_prev, have_prev)
+    step, status = _blocks(args, int(s0), int(s1), qa.shape[0])
     if memory is not None:
         memory._p = int(ptr[0])
     return int(step), int(status)
