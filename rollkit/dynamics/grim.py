@@ -45,8 +45,6 @@ __all__ = ["GrimRun", "GrimSimulator", "available"]
 
 #: default amplitude step of the GZ tables [m]
 AMPLITUDE_STEP_M = 0.5
-#: samples of the effective wave per chunk of its evaluation (memory ∝ chunk × components)
-_CHUNK = 4096
 
 
 @dataclass(frozen=True)
@@ -214,18 +212,13 @@ class GrimSimulator:
 
     # ------------------------------------------------------------------ the effective wave
     def effective_wave(self, sea: IrregularSea, time_s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Grim's amplitude [m] and crest position from midship [m] at ``time_s`` (chunked).
+        """Grim's amplitude [m] and crest position from midship [m] at ``time_s``.
 
         The fit is centred at midship, ``x = Lpp/2`` (the origin of the earth axes of
         :class:`~rollkit.dynamics.hull.RegularWave`), as the gz rung's crest positions are.
         """
-        t = np.asarray(time_s, float)
-        amp = np.empty(t.size)
-        crest = np.empty(t.size)
-        for i in range(0, t.size, _CHUNK):
-            amp[i:i + _CHUNK], crest[i:i + _CHUNK] = sea.grim_effective_wave(t[i:i + _CHUNK], self.length,
-                                                                             self.gz.speed, 0.0)
-        return amp, crest
+        # one call: the phasor sums block the times themselves (one matrix product per sea)
+        return sea.grim_effective_wave(np.asarray(time_s, float), self.length, self.gz.speed, 0.0)
 
     # ------------------------------------------------------------------ integration
     def run(self, seas: IrregularSea | Sequence[IrregularSea], *, duration_s: float = 10800.0,
