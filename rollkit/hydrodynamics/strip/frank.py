@@ -280,8 +280,8 @@ def _entire_table() -> np.ndarray:
 
 @lru_cache(maxsize=1)
 def _entire_table_by_centre() -> np.ndarray:
-    """:func:`_entire_table` transposed, ``(n_centres, order+1)``: the compiled assembly reads all the
-    coefficients of one centre in a row (3 cache lines instead of 12)."""
+    """:func:`_entire_table` transposed, ``(n_centres, order+1)``: the compiled assembly reads the
+    coefficients of one centre from one row (3 cache lines instead of 12)."""
     return np.ascontiguousarray(_entire_table().T)
 
 
@@ -491,8 +491,7 @@ def _assemble_set_py(K: np.ndarray, P: np.ndarray, nc: np.ndarray, Qc: np.ndarra
     acci = np.empty(2 * nn)
     ttr = np.empty(2 * nn)
     tti = np.empty(2 * nn)
-    cbr = np.empty((order + 1, 2 * nn))
-    cbi = np.empty((order + 1, 2 * nn))
+    idx = np.empty(2 * nn, np.intp)
     small = np.empty(2 * nn, np.intp)
     big = np.empty(2 * nn, np.intp)
     for s in range(n_s):
@@ -549,28 +548,41 @@ def _assemble_set_py(K: np.ndarray, P: np.ndarray, nc: np.ndarray, Qc: np.ndarra
                             cr = np.rint(vr)
                             ci = np.rint(vi)
                             ix = int(cr + span) * (span + 1) + int(ci)
-                            # the centre's coefficients copied to contiguous real and imaginary
-                            # rows: the Horner loop below then runs over plain arrays (SIMD)
-                            for kk in range(order + 1):
-                                cb = coef[ix, kk]
-                                cbr[kk, n_sm] = cb.real
-                                cbi[kk, n_sm] = cb.imag
+                            idx[n_sm] = ix
                             ttr[n_sm] = vr - cr
                             tti[n_sm] = vi - ci
                             small[n_sm] = m
                             n_sm += 1
-                # acc = acc t + c_k, the product written out as _cmul's (same rounding)
-                for a in range(n_sm):
-                    accr[a] = cbr[order, a]
-                    acci[a] = cbi[order, a]
-                for kk in range(order - 1, -1, -1):
-                    for a in range(n_sm):
-                        ar = accr[a]
-                        ai = acci[a]
-                        br = ttr[a]
-                        bi = tti[a]
-                        accr[a] = _fma(ar, br, -(ai * bi)) + cbr[kk, a]
-                        acci[a] = _fma(ar, bi, ai * br) + cbi[kk, a]
+                # acc = acc t + c_k, _cmul's product written out (the same rounding), four
+                # elements at a time: four independent chains hide the latency of the products
+                # and of the table's loads (one centre's coefficients are contiguous)
+                a = 0
+                while a + 4 <= n_sm:
+                    i0, i1, i2, i3 = idx[a], idx[a + 1], idx[a + 2], idx[a + 3]
+                    t0r, t0i, t1r, t1i = ttr[a], tti[a], ttr[a + 1], tti[a + 1]
+                    t2r, t2i, t3r, t3i = ttr[a + 2], tti[a + 2], ttr[a + 3], tti[a + 3]
+                    c0, c1, c2, c3 = coef[i0, order], coef[i1, order], coef[i2, order], coef[i3, order]
+                    a0r, a0i, a1r, a1i = c0.real, c0.imag, c1.real, c1.imag
+                    a2r, a2i, a3r, a3i = c2.real, c2.imag, c3.real, c3.imag
+                    for kk in range(order - 1, -1, -1):
+                        c0, c1, c2, c3 = coef[i0, kk], coef[i1, kk], coef[i2, kk], coef[i3, kk]
+                        a0r, a0i = _fma(a0r, t0r, -(a0i * t0i)) + c0.real, _fma(a0r, t0i, a0i * t0r) + c0.imag
+                        a1r, a1i = _fma(a1r, t1r, -(a1i * t1i)) + c1.real, _fma(a1r, t1i, a1i * t1r) + c1.imag
+                        a2r, a2i = _fma(a2r, t2r, -(a2i * t2i)) + c2.real, _fma(a2r, t2i, a2i * t2r) + c2.imag
+                        a3r, a3i = _fma(a3r, t3r, -(a3i * t3i)) + c3.real, _fma(a3r, t3i, a3i * t3r) + c3.imag
+                    accr[a], acci[a], accr[a + 1], acci[a + 1] = a0r, a0i, a1r, a1i
+                    accr[a + 2], acci[a + 2], accr[a + 3], acci[a + 3] = a2r, a2i, a3r, a3i
+                    a += 4
+                while a < n_sm:
+                    i0 = idx[a]
+                    t0r, t0i = ttr[a], tti[a]
+                    c0 = coef[i0, order]
+                    a0r, a0i = c0.real, c0.imag
+                    for kk in range(order - 1, -1, -1):
+                        c0 = coef[i0, kk]
+                        a0r, a0i = _fma(a0r, t0r, -(a0i * t0i)) + c0.real, _fma(a0r, t0i, a0i * t0r) + c0.imag
+                    accr[a], acci[a] = a0r, a0i
+                    a += 1
                 for n in range(1, 18):
                     for a in range(n_bg):
                         m = big[a]
