@@ -239,3 +239,31 @@ def test_irregular_sea_input_errors():
         irregular_sea(sp, spreading_s=-1.0)
     with pytest.raises(ValueError, match="one length"):
         IrregularSea(np.ones(3), np.ones(2), np.zeros(3), np.zeros(3))
+
+
+# ----------------------------------------------------------------------------- exponential basis
+def test_exponential_basis_reproduces_the_stretched_pressure_profile():
+    """Σ_i ζ_i e^{k_i η} against Σ_j c_j e^{κ_j η}: exact at the surface, ~1 % of the dynamic pressure below."""
+    from rollkit.core.seas import exponential_basis
+
+    sea = irregular_sea(jonswap(8.0, 13.0), components=200, seed=1)
+    b = exponential_basis(sea, 20.0, 4)
+    np.testing.assert_allclose(b.weights.sum(axis=1), 1.0, atol=1e-10)
+    assert b.energy_error < 0.02
+    zeta_i = sea.amplitude_m * np.cos(sea.phase_rad)           # the components at one point, t = 0
+    eta = np.linspace(-20.0, 0.0, 81)
+    exact = np.exp(np.outer(eta, sea.k_rad_m)) @ zeta_i
+    c = b.weights.T @ zeta_i
+    approx = np.exp(np.outer(eta, b.kappa_rad_m)) @ c
+    assert approx[-1] == pytest.approx(exact[-1], abs=1e-9)     # at the surface: the elevation itself
+    assert np.abs(approx - exact).max() < 0.03 * 8.0 / 2        # within 3 % of the amplitude scale Hs/2
+    # more exponentials, smaller error; one is the median wave number
+    assert exponential_basis(sea, 20.0, 6).energy_error < b.energy_error < exponential_basis(sea, 20.0, 2).energy_error
+    assert exponential_basis(sea, 20.0, 1).kappa_rad_m.size == 1
+    # a single-component sea is fitted exactly by a basis holding its own wave number
+    one = IrregularSea(np.array([1.0]), np.array([0.5]), np.array([0.0]), np.array([0.0]))
+    assert exponential_basis(one, 20.0, 1).max_error[0] < 1e-12
+    with pytest.raises(ValueError, match="n_basis"):
+        exponential_basis(sea, 20.0, 9)
+    with pytest.raises(ValueError, match="depth_m"):
+        exponential_basis(sea, -1.0)

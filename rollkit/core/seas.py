@@ -28,6 +28,16 @@ at ``z' = z - ζ`` in deep water (the free surface maps to ``z' = 0``), so that 
 finite and zero at the instantaneous surface: ``p/ρg = -z + Σ a_i e^{k_i (z - ζ)} cos(...)`` (at
 ``z = ζ`` the sum is ζ itself).
 
+The pressure kernel of the hull rungs integrates ``e^{κ η}`` over the wetted sections in closed
+form for a few wave numbers κ only; a sum of components is brought to that form by an
+**exponential basis** (:func:`exponential_basis`): ``e^{k_i η} ≈ Σ_j W_ij e^{κ_j η}`` on the depth
+range ``-D ≤ η ≤ 0`` of the hull, by least squares with ``Σ_j W_ij = 1`` (exact at the surface, so
+that the stretched pressure still vanishes there), the ``κ_j`` spaced geometrically between the
+2 % and 98 % points of the sea's energy in wave number. Then ``Σ_i ζ_i e^{k_i η} ≈ Σ_j c_j e^{κ_j η}``
+with ``c_j = Σ_i W_ij ζ_i``; the fit's error per component is returned with the basis (four
+exponentials: ~1 % of the dynamic pressure, energy-weighted, for JONSWAP seas of Tp 8–16 s over
+20 m; the short, small components carry most of it).
+
 Grim's effective wave (Grim 1961; e.g. Umeda et al., and Katsumura et al. 2024 for
 parametric roll): the regular wave of the ship's length ``L`` that best fits, by least squares
 over ``-L/2 ≤ x ≤ L/2`` at the centreline, the instantaneous profile along the hull::
@@ -57,7 +67,8 @@ import xarray as xr
 
 from rollkit.core.spectra import Spectrum
 
-__all__ = ["IrregularSea", "grim_transfer", "irregular_sea", "realised_spectrum"]
+__all__ = ["ExponentialBasis", "IrregularSea", "exponential_basis", "grim_transfer", "irregular_sea",
+           "realised_spectrum"]
 
 #: spacing rules of :func:`irregular_sea`
 SPACINGS = ("random", "equal")
@@ -274,6 +285,80 @@ def grim_transfer(kappa_rad_m: np.ndarray, length_m: float) -> tuple[np.ndarray,
     tc = np.where(near, 1.0 + d * (1.0 / (2.0 * K)), tc)
     ts = np.where(near, 1.0 - d * (1.0 / (2.0 * K)), ts)
     return tc, ts * sgn
+
+
+@dataclass(frozen=True)
+class ExponentialBasis:
+    """An exponential basis of a sea's components (module docstring).
+
+    Attributes
+    ----------
+    kappa_rad_m : numpy.ndarray
+        ``(J,)`` basis wave numbers κ_j [rad/m].
+    weights : numpy.ndarray
+        ``(N, J)`` weights ``W_ij`` (each row sums to 1).
+    depth_m : float
+        Depth ``D`` of the fit [m].
+    max_error : numpy.ndarray
+        ``(N,)`` largest ``|Σ_j W_ij e^{κ_j η} - e^{k_i η}|`` over ``-D ≤ η ≤ 0``.
+    energy_error : float
+        ``√(Σ a_i² err_i² / Σ a_i²)``: the error of the dynamic pressure relative to its scale.
+    """
+
+    kappa_rad_m: np.ndarray
+    weights: np.ndarray
+    depth_m: float
+    max_error: np.ndarray
+    energy_error: float
+
+
+def exponential_basis(sea: IrregularSea, depth_m: float, n_basis: int = 4, points: int = 400) -> ExponentialBasis:
+    """Fit ``e^{k_i η}`` by ``Σ_j W_ij e^{κ_j η}`` on ``-depth_m ≤ η ≤ 0`` (module docstring).
+
+    The constrained least squares (``Σ_j W_ij = 1``) is solved through its KKT system on
+    ``points`` equally spaced depths, one right-hand side per component.
+
+    Parameters
+    ----------
+    sea
+        The components.
+    depth_m
+        Depth of the fit [m]: the deepest wetted point below the local surface (draught plus
+        heave plus the largest trough, say).
+    n_basis
+        Number J of basis exponentials (1–8; 1 is the single wave number of the energy's median).
+    points
+        Depths of the least-squares fit.
+    """
+    d = float(depth_m)
+    if not (math.isfinite(d) and d > 0):
+        raise ValueError(f"depth_m must be > 0 [m], got {depth_m!r}")
+    j = int(n_basis)
+    if not 1 <= j <= 8:
+        raise ValueError(f"n_basis must be between 1 and 8, got {n_basis!r}")
+    k = sea.k_rad_m
+    a2 = sea.amplitude_m**2
+    order = np.argsort(k)
+    cum = np.cumsum(a2[order])
+    cum = cum / cum[-1] if cum[-1] > 0 else np.linspace(0.0, 1.0, k.size)
+    if j == 1:
+        kappa = np.array([np.interp(0.5, cum, k[order])])
+    else:
+        kappa = np.geomspace(np.interp(0.02, cum, k[order]), np.interp(0.98, cum, k[order]), j)
+        if not np.all(np.diff(kappa) > 0):   # a degenerate (nearly single-frequency) sea
+            kappa = kappa[0] * np.geomspace(0.5, 2.0, j)
+    eta = np.linspace(-d, 0.0, int(points))
+    basis = np.exp(np.outer(eta, kappa))                 # (M, J)
+    target = np.exp(np.outer(eta, k))                    # (M, N)
+    kkt = np.zeros((j + 1, j + 1))
+    kkt[:j, :j] = 2.0 * basis.T @ basis
+    kkt[:j, j] = 1.0
+    kkt[j, :j] = 1.0
+    rhs = np.vstack([2.0 * basis.T @ target, np.ones((1, k.size))])
+    w = np.linalg.solve(kkt, rhs)[:j].T                  # (N, J)
+    err = np.abs(basis @ w.T - target).max(axis=0)
+    energy = float(np.sqrt(np.sum(a2 * err**2) / max(float(np.sum(a2)), 1e-300)))
+    return ExponentialBasis(kappa, w, d, err, energy)
 
 
 def _spreading_directions(rng: np.random.Generator, n: int, mean_rad: float, s: float) -> np.ndarray:
