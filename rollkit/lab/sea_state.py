@@ -5,15 +5,16 @@
 :func:`rollkit.lab.sweep.connect`) or in this process, and summarises them with
 :func:`rollkit.analysis.roll_statistics.sea_state_statistics`: the probability per hour of a
 roll beyond 25°, 30°, 40° with its confidence interval, the PDF of the roll amplitude, the
-largest roll of each realisation. :func:`sea_state_map` repeats it over a grid of Hs × Tp (or
-speed × heading), one realisation batch per cell, sharing the radiation model of each speed.
+largest roll of each realisation. :func:`sea_state_map` repeats it over a grid of Hs × Tp and
+:func:`sea_state_polar` over speed × heading for one sea state, the same seeds in every cell
+(common random numbers), sharing the radiation model of each speed.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
-from dataclasses import asdict, dataclass
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 import xarray as xr
@@ -21,10 +22,11 @@ import xarray as xr
 from rollkit.analysis.roll_statistics import DEFAULT_LEVELS_DEG, sea_state_statistics
 from rollkit.core.seas import irregular_sea
 from rollkit.core.spectra import Spectrum, jonswap, pierson_moskowitz, read_spectrum
+from rollkit.core.units import KNOT_M_S
 from rollkit.hydrodynamics.retardation import RadiationModel
 from rollkit.ship import Ship
 
-__all__ = ["SeaSpec", "sea_state", "sea_state_map", "spectrum_for"]
+__all__ = ["SeaSpec", "sea_state", "sea_state_map", "sea_state_polar", "spectrum_for"]
 
 #: spectrum names of :func:`spectrum_for` (anything else is read as a file)
 SPECTRA = ("jonswap", "pierson-moskowitz", "pm", "ittc")
@@ -151,23 +153,27 @@ def sea_state(ship: Ship, spectrum: Spectrum, *, realisations: int = 20, seed: i
 def sea_state_map(ship: Ship, *, hs_m: Sequence[float], tp_s: Sequence[float], spectrum: str = "jonswap",
                   gamma: float = 3.3, realisations: int = 5, seed: int = 1, spec: SeaSpec = SeaSpec(),
                   levels_deg: Sequence[float] = DEFAULT_LEVELS_DEG, radiation_model: RadiationModel | None = None,
-                  scheduler="synchronous", workers: int = 2) -> xr.Dataset:
+                  scheduler="synchronous", workers: int = 2, batch: int | None = None) -> xr.Dataset:
     """The probability per hour of exceeding each level over a grid of Hs × Tp.
 
     Every cell uses the same seeds (common random numbers: differences between cells are the sea
     state's, not the draw's). Returns ``probability_per_hour`` (with ``_lower``/``_upper``) and
-    ``largest_roll_median`` over ``(hs, tp, level)``.
+    ``fraction_exceeding`` over ``(hs, tp, level)`` and ``largest_roll_median`` over ``(hs, tp)``. ``batch`` is passed to
+    :func:`sea_state` (realisations per task; with ``scheduler="synchronous"``, ``batch =
+    realisations`` builds Grim's GZ tables once per cell instead of once per task).
     """
     rad = radiation_model if radiation_model is not None else RadiationModel.from_ship(ship, spec.speed_m_s)
     hs, tp = [float(x) for x in hs_m], [float(x) for x in tp_s]
     lev = len(levels_deg)
     out = {k: np.full((len(hs), len(tp), lev), np.nan) for k in
-           ("probability_per_hour", "probability_per_hour_lower", "probability_per_hour_upper")}
+           ("probability_per_hour", "probability_per_hour_lower", "probability_per_hour_upper",
+            "fraction_exceeding")}
     largest = np.full((len(hs), len(tp)), np.nan)
     for i, h in enumerate(hs):
         for j, t in enumerate(tp):
             ds = sea_state(ship, spectrum_for(spectrum, h, t, gamma), realisations=realisations, seed=seed, spec=spec,
-                           levels_deg=levels_deg, radiation_model=rad, scheduler=scheduler, workers=workers)
+                           levels_deg=levels_deg, radiation_model=rad, scheduler=scheduler, workers=workers,
+                           batch=batch)
             for k in out:
                 out[k][i, j] = ds[k].values
             largest[i, j] = float(np.median(ds["largest_roll"].values))
@@ -177,11 +183,102 @@ def sea_state_map(ship: Ship, *, hs_m: Sequence[float], tp_s: Sequence[float], s
     meta = {"probability_per_hour": ("1", "probability of a roll beyond the level in an hour"),
             "probability_per_hour_lower": ("1", "lower confidence bound of the probability per hour"),
             "probability_per_hour_upper": ("1", "upper confidence bound of the probability per hour"),
+            "fraction_exceeding": ("1", "fraction of realisations with a roll beyond the level"),
             "largest_roll_median": ("rad", "median over realisations of the largest roll"),
             "hs": ("m", "significant wave height"), "tp": ("s", "spectral peak period"),
             "level": ("rad", "roll level")}
     for k, (u, ln) in meta.items():
         res[k].attrs.update(units=u, long_name=ln)
     res.attrs.update(ship=ship.name, spectrum=spectrum, realisations=int(realisations), seed=int(seed),
+                     data="synthetic: simulated realisations of model seas on the reconstructed hull")
+    return res
+
+
+def sea_state_polar(ship: Ship, *, hs_m: float, tp_s: float, speeds_kn: Sequence[float],
+                    headings_deg: Sequence[float], spectrum: str = "jonswap", gamma: float = 3.3,
+                    realisations: int = 5, seed: int = 1, spec: SeaSpec = SeaSpec(),
+                    levels_deg: Sequence[float] = DEFAULT_LEVELS_DEG,
+                    radiation_model: Callable[[float], RadiationModel] | None = None,
+                    scheduler="synchronous", workers: int = 2, batch: int | None = None) -> xr.Dataset:
+    """The probability per hour of exceeding each level over speed × heading for one sea state.
+
+    Every cell runs :func:`sea_state` with the same seeds (common random numbers, as
+    :func:`sea_state_map`) and ``spec`` with its ``speed_m_s`` and ``heading_rad`` replaced by the
+    cell's.
+
+    Parameters
+    ----------
+    ship
+        The ship.
+    hs_m, tp_s
+        Significant wave height [m] and peak period [s] of the sea state.
+    speeds_kn, headings_deg
+        Speeds [kn] and mean wave headings [deg] of the grid (heading: the direction the waves
+        travel to relative to the course, 0 following seas, 180 head seas).
+    spectrum, gamma
+        Spectrum name (:func:`spectrum_for`) and JONSWAP's peak enhancement.
+    realisations, seed
+        Realisations per cell and the first seed.
+    spec
+        The run settings besides speed and heading.
+    levels_deg
+        Exceedance levels [deg].
+    radiation_model
+        A function of the speed [m/s] returning the radiation model at that speed (called once
+        per speed); default :meth:`RadiationModel.from_ship`.
+    scheduler, workers, batch
+        As :func:`sea_state`.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``probability_per_hour`` (with ``_lower``/``_upper``) and ``fraction_exceeding`` over
+        ``(speed, heading, level)``,
+        ``largest_roll_median`` and ``roll_std_median`` over ``(speed, heading)``; coordinates
+        ``speed`` [m/s], ``heading`` [rad], ``level`` [rad].
+    """
+    speeds = [float(u) * KNOT_M_S for u in speeds_kn]
+    heads = [math.radians(float(h)) for h in headings_deg]
+    if not speeds or not heads:
+        raise ValueError("sea_state_polar needs at least one speed and one heading")
+    if any(u < 0 for u in speeds):
+        raise ValueError(f"speeds must be >= 0 (heading 180 deg is head seas), got {list(speeds_kn)!r} kn")
+    sea = spectrum_for(spectrum, hs_m, tp_s, gamma)
+    make = radiation_model if radiation_model is not None else (lambda u: RadiationModel.from_ship(ship, u))
+    lev = len(levels_deg)
+    out = {k: np.full((len(speeds), len(heads), lev), np.nan) for k in
+           ("probability_per_hour", "probability_per_hour_lower", "probability_per_hour_upper",
+            "fraction_exceeding")}
+    largest = np.full((len(speeds), len(heads)), np.nan)
+    std = np.full((len(speeds), len(heads)), np.nan)
+    for i, u in enumerate(speeds):
+        rad = make(u)
+        for j, h in enumerate(heads):
+            ds = sea_state(ship, sea, realisations=realisations, seed=seed, spec=replace(spec, speed_m_s=u, heading_rad=h),
+                           levels_deg=levels_deg, radiation_model=rad, scheduler=scheduler, workers=workers,
+                           batch=batch)
+            for k in out:
+                out[k][i, j] = ds[k].values
+            largest[i, j] = float(np.median(ds["largest_roll"].values))
+            std[i, j] = float(np.median(ds["roll_std"].values))
+    res = xr.Dataset({k: (("speed", "heading", "level"), v) for k, v in out.items()},
+                     coords={"speed": speeds, "heading": heads,
+                             "level": np.radians(np.asarray(levels_deg, float))})
+    res["largest_roll_median"] = (("speed", "heading"), largest)
+    res["roll_std_median"] = (("speed", "heading"), std)
+    meta = {"probability_per_hour": ("1", "probability of a roll beyond the level in an hour"),
+            "probability_per_hour_lower": ("1", "lower confidence bound of the probability per hour"),
+            "probability_per_hour_upper": ("1", "upper confidence bound of the probability per hour"),
+            "fraction_exceeding": ("1", "fraction of realisations with a roll beyond the level"),
+            "largest_roll_median": ("rad", "median over realisations of the largest roll"),
+            "roll_std_median": ("rad", "median over realisations of the standard deviation of roll"),
+            "speed": ("m/s", "ship speed"),
+            "heading": ("rad", "mean wave heading relative to the course (0 following, pi head seas)"),
+            "level": ("rad", "roll level")}
+    for k, (un, ln) in meta.items():
+        res[k].attrs.update(units=un, long_name=ln)
+    res.attrs.update(ship=ship.name, spectrum=spectrum, hs_m=float(hs_m), tp_s=float(tp_s),
+                     realisations=int(realisations), seed=int(seed), damping=spec.roll_damping, rung=spec.rung,
+                     duration_s=float(spec.duration_s),
                      data="synthetic: simulated realisations of model seas on the reconstructed hull")
     return res
