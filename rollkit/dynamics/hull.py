@@ -60,6 +60,7 @@ import math
 import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 import xarray as xr
@@ -686,6 +687,20 @@ class HullSimulator:
                 "phase": np.array([w.phase_rad for w in rows], float)}
 
 
+class GZRun(NamedTuple):
+    """The arrays of a batch of gz-rung runs (:meth:`GZSimulator.run`)."""
+
+    time: np.ndarray
+    roll: np.ndarray
+    capsized: np.ndarray
+    capsize_time: np.ndarray
+    encounter_frequency: float
+    dt_s: float
+    radiation_frequency: float
+    natural_frequency: float
+    damping_label: str
+
+
 class GZSimulator:
     """The ``gz`` rung: 1-DOF roll with the quasi-static GZ in waves.
 
@@ -867,7 +882,62 @@ class GZSimulator:
 
         ``arrays=True`` returns ``(time [s], roll [rad] of shape (batch, time), capsized)`` instead of
         the Dataset (for loops that only read the roll: the candidate searches of
-        :mod:`rollkit.analysis.hull_diagnosis`).
+        :mod:`rollkit.analysis.hull_diagnosis`); :meth:`run` returns the integration's arrays
+        with the capsize times.
+        """
+        out = self.run(wave, duration_s=duration_s, dt_s=dt_s, roll0_rad=roll0_rad, roll_damping=roll_damping,
+                       sample_dt_s=sample_dt_s)
+        time, roll, capsized, capsize_t = out.time, out.roll, out.capsized, out.capsize_time
+        if arrays:
+            return time, np.ascontiguousarray(roll.T), capsized
+        nb, n_out = roll.shape[1], roll.shape[0]
+        traj = np.zeros((n_out, nb, 6))
+        traj[:, :, 3] = roll
+        waving = wave is not None and wave.height_m > 0
+        we = out.encounter_frequency
+        wave_at_g = np.zeros((nb, n_out))
+        if waving:
+            x_g = float(self.ship.lcg) - self.x_ref
+            wave_at_g[:] = station_wave(x_g, 0.0, time, wave.amplitude_m, wave.k, wave.heading_rad, we,
+                                        wave.phase_rad)[0]
+        from rollkit.dynamics.result import ladder_dataset
+
+        return ladder_dataset(time, traj, wave_at_g, rung="gz", capsized=capsized, capsize_time=capsize_t,
+                              omega_e=np.full(nb, abs(we)), analyse=analyse,
+                              attrs={"ship": self.ship.name, "speed_m_s": self.speed, "radiation": "constant",
+                                     "radiation_frequency_rad_s": out.radiation_frequency, "smith": int(self.smith),
+                                     "dt_s": out.dt_s, "natural_roll_period_s": 2 * math.pi / out.natural_frequency,
+                                     "damping": out.damping_label,
+                                     "integrator": "classical RK4, fixed step"},
+                              per_run={"wave_height": np.full(nb, wave.height_m if waving else 0.0),
+                                       "wave_length": np.full(nb, wave.length_m if waving else np.nan),
+                                       "heading": np.full(nb, wave.heading_rad if waving else np.nan)})
+
+    def run(self, wave: RegularWave | None = None, *, duration_s: float = 1500.0, dt_s: float | None = None,
+            roll0_rad: np.ndarray | float = math.radians(2.0), roll_damping: Sequence[ViscousRollDamping] | None = None,
+            sample_dt_s: float | None = None) -> "GZRun":
+        """Integrate a batch of runs as :meth:`simulate` does and return the arrays, no Dataset.
+
+        For callers that summarise many runs themselves (the sweeps of :mod:`rollkit.lab.sweep`):
+        the Dataset's assembly and analysis cost more than a short run's integration.
+
+        Parameters
+        ----------
+        wave, duration_s, dt_s, roll0_rad, roll_damping, sample_dt_s :
+            As :meth:`simulate`.
+
+        Returns
+        -------
+        GZRun
+            ``time`` (n_out,) [s], ``roll`` (n_out, batch) [rad], ``capsized`` and ``capsize_time``
+            (batch,) (NaN when not capsized), the signed ``encounter_frequency`` [rad/s] (0 in calm
+            water), ``dt_s`` [s], ``radiation_frequency`` and ``natural_frequency`` [rad/s], and
+            ``damping_label`` (the dampings' labels joined by ``;``).
+
+        Raises
+        ------
+        ValueError
+            A beam-sea wave, a bad step (:mod:`rollkit.dynamics.steps`), a numerical blow-up.
         """
         r0 = np.atleast_1d(np.asarray(roll0_rad, float))
         nb = max(r0.size, len(roll_damping) if roll_damping is not None else 1)
@@ -912,8 +982,9 @@ class GZSimulator:
 
         phi, dphi = r0.copy(), np.zeros(nb)
         n_out = n_steps // stride + 1
-        traj = np.zeros((n_out, nb, 6))
-        traj[0, :, 3] = phi
+        # the roll only (the other motions of the rung's Dataset are zero): 1/6 of a trajectory's memory
+        roll = np.zeros((n_out, nb))
+        roll[0] = phi
         capsized = np.zeros(nb, bool)
         capsize_t = np.full(nb, np.nan)
         compiled = damper.compiled_parameters() if gz_loop.available() and self.compiled else None
@@ -922,7 +993,6 @@ class GZSimulator:
                 r0, n_steps, stride, dt, tab, float(self.heel[1] - self.heel[0]),
                 (self.x_ref, lam, sign, k_tr, we, phase) if waving else None, mg, b44, inertia,
                 self.capsize_angle, compiled, n_out, heel_arm_m=arm, damping_centre_rad=centre)
-            traj[:, :, 3] = roll
             n_steps = 0
             _check_gz_samples(roll, capsized, capsize_t, dt, stride, self.capsize_angle)
         monitor = steps.BlowUpMonitor(nb, 1, dt, ["roll"], self.capsize_angle)
@@ -939,27 +1009,10 @@ class GZSimulator:
             phi = np.where(capsized & ~newly, phi, phi_n)
             dphi = np.where(capsized, 0.0, dphi_n)
             if (step + 1) % stride == 0:
-                traj[(step + 1) // stride, :, 3] = phi
+                roll[(step + 1) // stride] = phi
         time = np.arange(n_out) * dt * stride
-        if arrays:
-            return time, np.ascontiguousarray(traj[:, :, 3].T), capsized
-        wave_at_g = np.zeros((nb, n_out))
-        if waving:
-            x_g = float(self.ship.lcg) - self.x_ref
-            wave_at_g[:] = station_wave(x_g, 0.0, time, wave.amplitude_m, wave.k, wave.heading_rad, we,
-                                        wave.phase_rad)[0]
-        from rollkit.dynamics.result import ladder_dataset
-
-        return ladder_dataset(time, traj, wave_at_g, rung="gz", capsized=capsized, capsize_time=capsize_t,
-                              omega_e=np.full(nb, abs(we)), analyse=analyse,
-                              attrs={"ship": self.ship.name, "speed_m_s": self.speed, "radiation": "constant",
-                                     "radiation_frequency_rad_s": omega_r, "smith": int(self.smith), "dt_s": dt,
-                                     "natural_roll_period_s": 2 * math.pi / wn,
-                                     "damping": ";".join(sorted({d.label for d in dampers})),
-                                     "integrator": "classical RK4, fixed step"},
-                              per_run={"wave_height": np.full(nb, wave.height_m if waving else 0.0),
-                                       "wave_length": np.full(nb, wave.length_m if waving else np.nan),
-                                       "heading": np.full(nb, wave.heading_rad if waving else np.nan)})
+        return GZRun(time, roll, capsized, capsize_t, float(we), float(dt), float(omega_r), float(wn),
+                     ";".join(sorted({d.label for d in dampers})))
 
 
 def _check_gz_samples(roll: np.ndarray, capsized: np.ndarray, capsize_t: np.ndarray, dt: float, stride: int,

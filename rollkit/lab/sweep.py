@@ -28,8 +28,11 @@ one), and scattered to the workers once.
 
 On the ``gz`` rung a run costs little beside its GZ-in-waves table, which depends on the wave
 height and the wave's trace along the ship but not on the speed: a worker keeps the tables
-(and the roll dampings) it built for later cells, the cells sharing a table go in one task,
-and those tasks prefer one worker (a loose restriction).
+(and the roll dampings) it built for later cells, the cells sharing a table go in one task
+(with the cells of alike tables, up to :data:`GZ_TASK_CELLS`, while every worker keeps
+several tasks), and those tasks prefer one worker (a loose restriction). A gz run is
+summarised from its arrays (:meth:`rollkit.dynamics.hull.GZSimulator.run`), not from a
+Dataset: on distinct waves a cell costs its table (~20 ms) and a few ms of integration.
 
 Resumability
 ------------
@@ -90,7 +93,7 @@ from rollkit.ship import Ship
 __all__ = ["DIMS", "STATUS", "Cell", "Sweep", "SweepGrid", "SweepSpec", "check_finished_output", "connect",
            "decay_coefficients",
            "disconnect", "floquet_map",
-           "parse_range", "run_cells", "run_sweep", "sweep_dataset"]
+           "parse_range", "run_cells", "run_cells_reference", "run_sweep", "sweep_dataset"]
 
 #: dimensions of a sweep, in order
 DIMS = ("lambda_over_lpp", "wave_height", "speed", "heading")
@@ -110,6 +113,10 @@ CHUNKS = (16, 16, 8, 8)
 PARTS_FORMAT = 2
 #: a default-scheduler gz sweep of at most this many cells to compute runs in this process (module docstring)
 IN_PROCESS_GZ_CELLS = 16
+#: a gz task holds at most this many cells (whole GZ tables; :func:`_gz_tasks`)
+GZ_TASK_CELLS = 8
+#: gz tables are merged into tasks only while every worker keeps at least this many tasks
+GZ_TASKS_PER_WORKER = 4
 #: heel of the Floquet overlay's GM(t) [rad] and crest positions per wave length
 FLOQUET_HEEL_RAD = math.radians(1.0)
 FLOQUET_N_CREST = 36
@@ -412,6 +419,52 @@ def _summary(ds: xr.Dataset, run: int, wall_s: float) -> dict:
     return out
 
 
+def _gz_summary(run, wall_s: float) -> dict:
+    """:func:`_summary` of the first run of a :meth:`GZSimulator.run` result, without its Dataset.
+
+    The same analysis as :func:`rollkit.dynamics.result.ladder_dataset` (the steady state of
+    the roll up to a capsize, the encounter frequency or, in calm water, twice the roll's
+    dominant frequency) followed by :func:`_summary`'s reductions: building and indexing the
+    Dataset cost 5–6 ms a cell, more than the compiled integration of a 600 s run (tests
+    compare the two paths).
+    """
+    from rollkit.core.signals import steady_state
+    from rollkit.dynamics.result import _dominant
+
+    time, roll = run.time, run.roll[:, 0]
+    capsized = bool(run.capsized[0])
+    capsize_time = float(run.capsize_time[0])
+    omega_e = abs(float(run.encounter_frequency))
+    n_t = roll.size
+    # ladder_dataset's analysis
+    steady = onset = math.nan
+    settled = False
+    end = n_t if not capsized else max(2, int(np.searchsorted(time, capsize_time)))
+    if not capsized and end >= 16:
+        we = omega_e if omega_e > 0 else _dominant(time[:end], roll[:end])
+        if we > 0:
+            try:
+                ss = steady_state(time[:end], roll[:end], we)
+            except ValueError:
+                ss = None
+            if ss is not None:
+                settled = bool(ss.settled)
+                if ss.settled:
+                    steady = float(ss.amplitude)
+                if ss.onset_found:
+                    onset = float(ss.onset_time)
+    # _summary's reductions
+    stop = max(1, int(np.searchsorted(time, capsize_time)) + 1) if capsized else n_t
+    kept = roll[:stop]
+    quarter = kept[int(0.75 * kept.size):kept.size]
+    return {"steady_amplitude": steady, "onset_time": onset, "capsized": capsized,
+            "settled": settled and not capsized, "capsize_time": capsize_time,
+            "max_roll": float(np.abs(kept).max()) if kept.size else math.nan,
+            "final_amplitude": 0.5 * float(np.ptp(quarter)) if quarter.size and not capsized else math.nan,
+            "heave_amplitude": math.nan, "pitch_amplitude": math.nan, "encounter_frequency": omega_e,
+            "wall_time": float(wall_s), "status": STATUS["run"], "message": ""}
+
+
 def _failed(message: str, wall_s: float) -> dict:
     out = {name: math.nan for name in FIELDS}
     out.update(capsized=False, settled=False, wall_time=float(wall_s), status=STATUS["failed"],
@@ -432,6 +485,12 @@ _DAMPERS: dict[tuple, Any] = {}
 _CACHE_LIMIT = 256
 
 
+def _clear_caches() -> None:
+    """Empty this process's GZ-table and damping caches (benchmarks: time a sweep from cold tables)."""
+    _GZ_TABLES.clear()
+    _DAMPERS.clear()
+
+
 def _damper(spec: SweepSpec, ship: Ship, rad: RadiationModel, wave: RegularWave | None, speed: float,
             coefficients: dict | None, simulator=None):
     """The viscous roll damping of a cell as :func:`simulate_ship` builds it (decay damping less the
@@ -450,7 +509,7 @@ def _damper(spec: SweepSpec, ship: Ship, rad: RadiationModel, wave: RegularWave 
 
 
 def _gz_run(ship: Ship, rad: RadiationModel, spec: SweepSpec, wave: RegularWave | None, speed: float,
-            coefficients: dict | None) -> xr.Dataset:
+            coefficients: dict | None, dataset: bool = True):
     """One gz-rung run as :func:`simulate_ship` makes it (same simulator, damping and options),
     with the GZ-in-waves table shared between the runs of this process.
 
@@ -458,6 +517,9 @@ def _gz_run(ship: Ship, rad: RadiationModel, spec: SweepSpec, wave: RegularWave 
     speed: the cells of a speed or heading sweep in one wave share it (it is most of a short
     gz run's cost). :class:`GZSimulator` keeps its tables in a per-instance dict; here the
     instances of this process share one dict per ship.
+
+    Returns the run's Dataset, or with ``dataset=False`` the arrays of :meth:`GZSimulator.run`
+    (for :func:`_gz_summary`).
     """
     sim = GZSimulator(ship, speed_m_s=speed, radiation_model=rad, smith=True,
                       capsize_angle_rad=spec.capsize_angle_rad)
@@ -470,15 +532,19 @@ def _gz_run(ship: Ship, rad: RadiationModel, spec: SweepSpec, wave: RegularWave 
         if len(shared) >= _CACHE_LIMIT:
             shared.clear()
         sim._tables = shared
-    return sim.simulate(wave, duration_s=spec.duration_s, dt_s=spec.dt_s, roll0_rad=spec.roll0_rad)
+    integrate = sim.simulate if dataset else sim.run
+    return integrate(wave, duration_s=spec.duration_s, dt_s=spec.dt_s, roll0_rad=spec.roll0_rad)
 
 
-def run_cells(ship: Ship, radiation_model: RadiationModel, spec: SweepSpec, cells: Sequence[Cell]) -> list[dict]:
+def run_cells(ship: Ship, radiation_model: RadiationModel, spec: SweepSpec, cells: Sequence[Cell], *,
+              gz_dataset: bool = False) -> list[dict]:
     """Run the cells of one task (one speed) and return one summary dict per cell.
 
     The ``gz`` rung runs each cell as :func:`rollkit.dynamics.ladder.simulate_ship` does (the
     same simulator, damping and options) but shares the GZ-in-waves tables and the roll dampings
-    between the runs of a worker process (:func:`_gz_run`); ``blended`` damping and
+    between the runs of a worker process (:func:`_gz_run`) and summarises the run's arrays
+    without building its Dataset (:func:`_gz_summary`; ``gz_dataset=True``: through the
+    Dataset, the reference path :func:`run_cells_reference`); ``blended`` damping and
     ``batch_size = 1`` run each cell through :func:`simulate_ship`; otherwise the cells are integrated together in
     one :meth:`HullSimulator.simulate` call (``waves=[...]``, the damping of each at its own
     response frequency, as :func:`simulate_ship` builds it). The step of a batch is the
@@ -494,6 +560,8 @@ def run_cells(ship: Ship, radiation_model: RadiationModel, spec: SweepSpec, cell
     spec : SweepSpec
     cells : sequence of Cell
         All of one speed.
+    gz_dataset : bool
+        Summarise each gz run from its Dataset (:func:`_summary`), the reference of :func:`_gz_summary`.
 
     Returns
     -------
@@ -515,8 +583,9 @@ def run_cells(ship: Ship, radiation_model: RadiationModel, spec: SweepSpec, cell
             try:
                 wave = cell.wave(lpp, g) if cell.wave_height_m > 0 else None
                 if spec.rung == "gz" and spec.roll_damping != "blended":
-                    out.append(_summary(_gz_run(ship, radiation_model, spec, wave, speed, coefficients), 0,
-                                        time.perf_counter() - t0))
+                    run = _gz_run(ship, radiation_model, spec, wave, speed, coefficients, dataset=gz_dataset)
+                    out.append(_summary(run, 0, time.perf_counter() - t0) if gz_dataset
+                               else _gz_summary(run, time.perf_counter() - t0))
                     continue
                 ds = simulate_ship(ship, rung=spec.rung, radiation=spec.radiation, roll_damping=spec.roll_damping,
                                    coefficients=coefficients, wave=wave, speed_m_s=speed, duration_s=spec.duration_s,
@@ -542,6 +611,16 @@ def run_cells(ship: Ship, radiation_model: RadiationModel, spec: SweepSpec, cell
         return [r for c in cells for r in run_cells(ship, radiation_model, _one_by_one(spec), [c])]
     wall = (time.perf_counter() - t0) / len(cells)
     return [_summary(ds, i, wall) for i in range(len(cells))]
+
+
+def run_cells_reference(ship: Ship, radiation_model: RadiationModel, spec: SweepSpec,
+                        cells: Sequence[Cell]) -> list[dict]:
+    """:func:`run_cells` with every gz run summarised from its Dataset (the per-cell reference path).
+
+    A ``cell_function`` for :func:`run_sweep` (importable by the workers): the tests and
+    ``benchmarks/bench_sweep.py`` compare it with :func:`run_cells`.
+    """
+    return run_cells(ship, radiation_model, spec, cells, gz_dataset=True)
 
 
 def _one_by_one(spec: SweepSpec) -> SweepSpec:
@@ -659,9 +738,10 @@ class Sweep:
                 "out": str(self.path) if self.path else None, **self.extras}
 
 
-def _tasks(ship: Ship, spec: SweepSpec, cells: Sequence[Cell]) -> list[list[Cell]]:
-    """Cells grouped into tasks: one speed each; on the gz rung one GZ table each, on the 3dof/6dof
-    rungs batches of ``batch_size`` cells of alike encounter frequency."""
+def _tasks(ship: Ship, spec: SweepSpec, cells: Sequence[Cell], parallel: int = 1) -> list[list[Cell]]:
+    """Cells grouped into tasks: one speed each; on the gz rung the cells of one or more GZ tables
+    (:func:`_gz_tasks`), on the 3dof/6dof rungs batches of ``batch_size`` cells of alike
+    encounter frequency."""
     by_speed: dict[float, list[Cell]] = {}
     for c in cells:
         by_speed.setdefault(c.speed_m_s, []).append(c)
@@ -675,7 +755,7 @@ def _tasks(ship: Ship, spec: SweepSpec, cells: Sequence[Cell]) -> list[list[Cell
                 cos = abs(math.cos(c.heading_rad))
                 key = (c.wave_height_m, round(c.lambda_over_lpp / cos, 9) if c.wave_height_m > 0 else 0.0)
                 tables.setdefault(key, []).append(c)
-            tasks += list(tables.values())
+            tasks += _gz_tasks(list(tables.values()), parallel)
         return tasks
     batch = 1 if (spec.rung == "gz" or spec.roll_damping == "blended") else int(spec.batch_size)
     for speed, group in by_speed.items():
@@ -687,6 +767,26 @@ def _tasks(ship: Ship, spec: SweepSpec, cells: Sequence[Cell]) -> list[list[Cell
         group = sorted(group, key=we)
         tasks += [group[i:i + batch] for i in range(0, len(group), batch)]
     return tasks
+
+
+def _gz_tasks(tables: list[list[Cell]], parallel: int) -> list[list[Cell]]:
+    """The gz tasks of one speed from its cells grouped by GZ table: whole tables, consecutive
+    (alike waves) ones merged into a task of up to :data:`GZ_TASK_CELLS` cells while there are
+    at least :data:`GZ_TASKS_PER_WORKER` tasks per worker.
+
+    A distinct-wave cell costs ~25–30 ms (its table and a compiled 600 s run); one task per
+    cell would add the scheduler's round trip and a result message to each (a few ms under
+    load), while tasks of a few cells keep the workers balanced to the end.
+    """
+    n = sum(len(t) for t in tables)
+    size = max(1, min(GZ_TASK_CELLS, n // max(1, GZ_TASKS_PER_WORKER * int(parallel))))
+    out: list[list[Cell]] = []
+    for table in tables:
+        if out and len(out[-1]) + len(table) <= size:
+            out[-1] = out[-1] + table
+        else:
+            out.append(list(table))
+    return out
 
 
 def _radiation_for(ship: Ship, speeds: Iterable[float], radiation_models) -> dict[float, RadiationModel]:
@@ -716,6 +816,17 @@ def _progress_bar(enabled: bool | None, total: int, initial: int):
 
     return tqdm(total=total, initial=initial, desc="sweep", unit="cell", disable=not enabled, file=sys.stderr,
                 dynamic_ncols=True)
+
+
+def _worker_count(scheduler, workers: int) -> int:
+    """Workers a scheduler argument runs on: ``workers`` for a local cluster, those of a given
+    client, 1 for an address (not known before connecting)."""
+    if scheduler in (None, "", "local"):
+        return int(workers)
+    try:
+        return len(scheduler.scheduler_info().get("workers", {})) or 1
+    except (AttributeError, OSError, TypeError):
+        return 1
 
 
 def _client(scheduler, workers: int):
@@ -850,11 +961,13 @@ def run_sweep(ship: Ship, grid: SweepGrid, spec: SweepSpec, out: str | os.PathLi
     computed = 0
     if pending:
         rads = _radiation_for(ship, (c.speed_m_s for c in pending), radiation_models)
-        tasks = _tasks(ship, spec, pending)
-        bar = _progress_bar(progress, len(cells), len(cells) - len(pending))
-        if scheduler is None and (len(tasks) == 1 or (spec.rung == "gz" and len(pending) <= IN_PROCESS_GZ_CELLS)):
+        if scheduler is None and (spec.rung == "gz" and len(pending) <= IN_PROCESS_GZ_CELLS):
             scheduler = "synchronous"   # a small sweep: the cluster's start-up would cost more than it saves
-        parallel = 1 if scheduler == "synchronous" else max(1, int(workers) if scheduler in (None, "local") else 1)
+        parallel = 1 if scheduler == "synchronous" else max(1, _worker_count(scheduler, workers))
+        tasks = _tasks(ship, spec, pending, parallel)
+        if scheduler is None and len(tasks) == 1:
+            scheduler, parallel = "synchronous", 1
+        bar = _progress_bar(progress, len(cells), len(cells) - len(pending))
         t_compute = time.perf_counter()
         first = [True]
 
