@@ -105,6 +105,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
@@ -113,6 +114,7 @@ import xarray as xr
 from numpy.typing import ArrayLike
 from scipy.interpolate import CubicSpline
 
+from rollkit.hydrodynamics.strip.frank import _threads
 from rollkit.hydrodynamics.strip.integrate import DOFS as _DOFS5
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -346,7 +348,18 @@ def _filon_parts(nodes: np.ndarray, t: np.ndarray, real: bool = True, imag: bool
     if _ROWS is not None:
         Wr = np.zeros((t.size, nodes.size)) if real else np.zeros((1, 1))
         Wi = np.zeros((t.size, nodes.size)) if imag else np.zeros((1, 1))
-        _ROWS(nodes, t, inverse.ravel().astype(np.intp), x, _PHI_SERIES, bool(real), bool(imag), Wr, Wi)
+        inv = inverse.ravel().astype(np.intp)
+        n_thr = min(_threads(), max(1, t.size * nodes.size // 200_000))   # threads only for big grids
+
+        def rows(sl: slice) -> None:
+            _ROWS(nodes, t[sl], inv, x[sl], _PHI_SERIES, bool(real), bool(imag),
+                  Wr[sl] if real else Wr, Wi[sl] if imag else Wi)
+
+        if n_thr == 1:
+            rows(slice(None))
+        else:   # the compiled loop releases the GIL; rows are independent
+            with ThreadPoolExecutor(max_workers=n_thr) as pool:
+                list(pool.map(rows, [slice(a[0], a[-1] + 1) for a in np.array_split(np.arange(t.size), n_thr)]))
         return (Wr if real else None), (Wi if imag else None)
     p0, p1 = _phi01_lean(x)
     arg = t[:, None] * nodes[None, :-1]

@@ -995,12 +995,14 @@ def frank_contours(y: ArrayLike, z: ArrayLike, n_points: ArrayLike, omega: Array
         # split among threads (each section's numbers do not depend on the others')
         n_thr = max(1, min(_threads(), n_s))
         groups = [slice(a[0], a[-1] + 1) for a in np.array_split(np.arange(n_s), n_thr)]
-        sets = []
-        for sl in groups:
+        sets: list[list[_PanelSet] | None] = [None] * n_thr
+
+        def build_group(k: int) -> None:
+            sl = groups[k]
             ps = [_PanelSet(P_all[sl], nc_all[sl], nodes[sl], True)]
             if use_lid:
                 ps.append(_PanelSet(P_all[sl], nc_all[sl], lid[sl], False))
-            sets.append(ps)
+            sets[k] = ps
 
         def solve_group(k: int, j: int) -> dict:
             sl = groups[k]
@@ -1009,13 +1011,16 @@ def frank_contours(y: ArrayLike, z: ArrayLike, n_points: ArrayLike, omega: Array
                                 want_sv=not use_lid, panel_sets=sets[k])
 
         if n_thr == 1:
+            build_group(0)
             parts = [solve_group(0, j) for j in range(0, n_w, step)]
         else:
-            parts = []
             with ThreadPoolExecutor(max_workers=n_thr) as pool:
-                for j in range(0, n_w, step):
-                    pieces = list(pool.map(solve_group, range(n_thr), [j] * n_thr))
-                    parts.append(_merge_sections(pieces))
+                # the groups' frequency-independent parts in the threads too (NumPy releases the
+                # GIL in them), then every (group, chunk) task at once: a thread that finishes
+                # early takes the next chunk instead of waiting for the other group's
+                list(pool.map(build_group, range(n_thr)))
+                tasks = [[pool.submit(solve_group, k, j) for k in range(n_thr)] for j in range(0, n_w, step)]
+                parts = [_merge_sections([task.result() for task in row]) for row in tasks]
     else:
         parts = [_solve_chunk(omega[j:j + step], nodes, lid if use_lid else None, P_all, nc_all, n2, n3,
                               n4, lengths, N, n_lid, rho, g, want_sv=not use_lid)
