@@ -3,7 +3,8 @@
 The reference is the code the issue measured: the previous compiled pressure kernel
 (``rollkit.hydrostatics.pressure._LEAN = False``) under the Python step loop
 (``HullSimulator.compiled = False``); the fast path is the lean kernel under the compiled step loop
-(:mod:`rollkit.dynamics.hull_loop`). The C11 (``data/c11/ship.json``) in ``RegularWave(6.0, 262.0)``,
+(:mod:`rollkit.dynamics.hull_loop`, whose pressure kernel runs on both cores while one is free:
+:func:`rollkit.dynamics.hull_loop.threads`). The C11 (``data/c11/ship.json``) in ``RegularWave(6.0, 262.0)``,
 1 500 s, one run, memory radiation, the default step; both timed alternately in the same process
 (best of ``REPEAT``) and their roll compared. ``value`` is the ratio reference / fast (target 4).
 """
@@ -45,6 +46,7 @@ def run() -> dict:
     wave = RegularWave(6.0, 262.0)
     sim.simulate(wave, duration_s=20.0, analyse=False)
     t_fast, t_ref = [], []
+    before = dict(hull_loop.STEPS_RUN)
     for _ in range(REPEAT):
         tf, a = _timed(sim, wave, True)
         tr, b = _timed(sim, wave, False)
@@ -52,6 +54,11 @@ def run() -> dict:
         t_ref.append(tr)
     diff = float(np.abs(a - b).max() / max(float(np.abs(b).max()), 1e-300))
     ratio = min(t_ref) / min(t_fast)
+    threaded = hull_loop.STEPS_RUN["threaded"] - before["threaded"]
+    one = hull_loop.STEPS_RUN["one_thread"] - before["one_thread"]
+    share = threaded / max(threaded + one, 1)
     return {"name": "6dof_speed", "value": ratio, "unit": "x", "target": 4.0, "passed": bool(ratio >= 4.0),
             "details": f"reference {min(t_ref):.2f} s, fast {min(t_fast):.2f} s ({DURATION_S / min(t_fast):.0f}x real "
-                       f"time) for {DURATION_S:.0f} s; roll differs by {diff:.1e} of its range"}
+                       f"time) for {DURATION_S:.0f} s; {100 * share:.0f} % of the fast steps on "
+                       f"{hull_loop.threads()} threads (the rest on one: no free core); roll differs by "
+                       f"{diff:.1e} of its range"}

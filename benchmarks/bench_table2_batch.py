@@ -72,6 +72,7 @@ def run() -> dict:
     sim = HullSimulator(ship, "6dof", radiation_model=rad)
     sim.simulate(waves=waves, roll_damping=dampers, duration_s=10.0, analyse=False)   # compile / load caches
     t_fast, t_ref = [], []
+    before = dict(hull_loop.STEPS_RUN)
     for _ in range(REPEAT):   # alternate, so both see the same machine load
         tf, a = _timed(sim, waves, dampers, True)
         tr, b = _timed(sim, waves, dampers, False)
@@ -81,10 +82,13 @@ def run() -> dict:
     diff = float(np.abs((a - b) / scale).max())
     fast, ref = min(t_fast), min(t_ref)
     ratio = ref / fast
+    threaded = hull_loop.STEPS_RUN["threaded"] - before["threaded"]
+    share = threaded / max(threaded + hull_loop.STEPS_RUN["one_thread"] - before["one_thread"], 1)
     return {"name": "table2_batch_speed", "value": ratio, "unit": "x", "target": TARGET,
             "passed": bool(ratio >= TARGET and diff < 1e-10),
             "details": (f"8 Table 2 runs x {DURATION_S:.0f} s, 6dof, one batch: reference {ref:.2f} s, fast "
-                        f"{fast:.2f} s ({hull_loop.threads()} thread(s)), ratio {ratio:.2f}; max trajectory "
+                        f"{fast:.2f} s ({100 * share:.0f} % of the steps on {hull_loop.threads()} threads, the rest on one), "
+                        f"ratio {ratio:.2f}; max trajectory "
                         f"difference {diff:.1e} of each dof's range")}
 
 

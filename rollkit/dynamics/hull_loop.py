@@ -13,6 +13,12 @@ stiffness and the memory force, then the checks of
 :class:`rollkit.dynamics.steps.BlowUpMonitor` and the capsize freeze — for the steps of one
 block, writing the output buffer every ``stride`` steps.
 
+With two or more threads allowed (:func:`threads`: not under pytest-xdist, ``OMP_NUM_THREADS`` and
+``NUMBA_NUM_THREADS`` not 1) the pressure kernel of each stage may be the threaded one
+(:func:`rollkit.hydrostatics.pressure._lean_par_py`: the (run, station) pairs among the threads,
+summed in a fixed order, so the numbers do not depend on it); it is used only while it is faster
+than the one-thread kernel (:func:`_blocks`: it needs a free core, four synchronisations a step).
+
 Nothing is raised here: a step that would fail (a non-finite force, state or memory sample, a
 sawtooth, a capsize in one jump) is undone (memory buffer, pointer and μ of the previous step
 restored, the monitor's counters untouched) and reported, and the caller steps on from it with
@@ -316,13 +322,20 @@ _PROBE_MAX = 64
 _TIMES: dict[int, list] = {}
 
 
+#: steps taken with the threaded and with the one-thread pressure kernel (benchmarks report it)
+STEPS_RUN = {"threaded": 0, "one_thread": 0}
+
+
 def _run(args: tuple, s0: int, s1: int, par: bool) -> tuple[int, int, float]:
+    """:func:`_block_py` on steps ``s0 .. s1 - 1``: (step, status, wall seconds per step taken)."""
     t0 = time.perf_counter()
     step, status = _BLOCK(s0, s1, *args, par)
+    STEPS_RUN["threaded" if par else "one_thread"] += step - s0
     return step, status, (time.perf_counter() - t0) / max(step - s0, 1)
 
 
 def _idle_core() -> bool:
+    """Whether the 1-minute load average leaves at least one core of :func:`threads` free (True off Unix)."""
     try:
         load = os.getloadavg()[0]
     except (AttributeError, OSError):
@@ -401,7 +414,9 @@ def hull_block(s0: int, s1: int, dt: float, act: np.ndarray, roll_i: int, qa: np
     loop updates them. ``consts`` is ``(heave_eq, pitch_eq, heel_eq, heel_arm, m g, BaT, CaT,
     MinvT, dx_st, arm_st, ramp_s, flags, geom, stn, cst, tab)`` (the last four the lean pressure
     kernel's), ``wave`` ``(waving, amplitude, kc, ks, omega_e, phase, k, diffracting, fd_re,
-    fd_im, omega_e per run)`` and ``damping`` :meth:`RollDampingBatch.compiled_parameters`.
+    fd_im, omega_e per run)`` and ``damping`` :meth:`RollDampingBatch.compiled_parameters`. The
+    pressure kernel runs on :func:`threads` threads when that pays (module docstring); the results
+    are the same bits either way.
 
     Returns
     -------

@@ -122,8 +122,11 @@ only; JIT-compiled on the first call and cached in ``__pycache__``), equal to th
 ~1e-15 relative; ``ROLLKIT_NO_NUMBA=1`` in the environment forces the NumPy reference path.
 The time loop's :meth:`HullPressure.forces_array` runs a leaner compiled kernel (:func:`_lean_py`:
 the pose, levels and hull constants inside the loop, totals only, one series length per row,
-interleaved Horner chains; ~1.5x fewer microseconds per call than :func:`_kernel_py`, equal to it
-to ~1e-15 relative; ``_LEAN = False`` selects :func:`_kernel_py`, ``benchmarks/bench_pressure_fast.py``).
+interleaved Horner chains, fused multiply-adds; ~1.8x fewer microseconds per call than :func:`_kernel_py`,
+equal to it to ~1e-15 relative; ``_LEAN = False`` selects :func:`_kernel_py`, ``benchmarks/bench_pressure_fast.py``),
+one station at a time (:func:`_lean_station_py`); :func:`_lean_par_py` is the same kernel with the
+(run, station) pairs split among numba's threads and summed afterwards in station order, bit for bit
+equal to :func:`_lean_py` for any thread count (:mod:`rollkit.dynamics.hull_loop` chooses between them).
 
 Limitations: the wave is level across each section (no transverse slope, hence no sway force
 or wave roll moment from the slope in oblique seas: exact in head and following seas, an
@@ -425,6 +428,13 @@ def _kernel_py(ys, zs, cphi, sphi, w, kvec, zeta, zx, th, weights, wx, xg_arm, k
 #   three arrays (few arguments: numba's dispatch costs ~0.2 µs per argument);
 # * no per-station outputs; the totals times ρg go to ``out`` and their sum is returned (a
 #   non-finite sum flags a non-finite force, without a NumPy pass in the caller);
+# * each station's weighted contributions come from one function (:func:`_lean_station_py`) and
+#   are summed in station order, so the threaded driver (:func:`_lean_par_py`) gives the same bits;
+#   the pitch moment is summed per station first (``-fz W (x - x_G) - θ mv W + myv W``), which
+#   moves the last bit against :func:`_kernel_py`'s running sum;
+# * compiled with ``fastmath={"contract"}`` (fused multiply-adds, ~1.2x faster on the series):
+#   one rounding fewer per multiply-add, no reassociation (the sums keep their order), ~1e-15
+#   relative per call;
 # * the Taylor series of the exponential moments has one length per batch row, that of the
 #   longest *ordinary* edge (length ≤ ``_LEAN_EDGE_CAP`` times the median edge, precomputed:
 #   ``|c| = k |Δη| ≤ k L``), instead of one per edge chosen by a search (the search and the
