@@ -240,11 +240,15 @@ assert _C_TERMS[_J_FAST] > _SMALL_C
 _EINV = np.array([1.0 / factorial(j) for j in range(_J_FAST + 3)])
 _COEF_FAST = np.ascontiguousarray(_SERIES[2][:_J_FAST + 3])
 # the lean kernel's tables in one array (:func:`_lean_py`): the series of E_2 and of e^c (1/j!)
-# to whole groups of four terms, and c_terms (inf beyond)
-_LEAN_TAB = np.full((3, 4 * ((_J_FAST + 2 + 3) // 4)), np.inf)
+# to whole groups of four terms, c_terms (inf beyond), and (row 3) the ordinary edges' c_terms at
+# the looser _LEAN_TOL
+_LEAN_TOL = 1e-14
+_LEAN_TAB = np.full((4, 4 * ((_J_FAST + 2 + 3) // 4)), np.inf)
 _LEAN_TAB[0] = _series_coefficients(2)[:_LEAN_TAB.shape[1]]
 _LEAN_TAB[2] = [1.0 / factorial(j) for j in range(_LEAN_TAB.shape[1])]
 _LEAN_TAB[1, :_C_TERMS.size] = _C_TERMS
+_LEAN_TAB[3, 1:] = [(_LEAN_TOL * factorial(j)) ** (1.0 / j) for j in range(1, _LEAN_TAB.shape[1])]
+assert _LEAN_TAB[3, -1] > _SMALL_C
 
 
 def _kernel_py(ys, zs, cphi, sphi, w, kvec, zeta, zx, th, weights, wx, xg_arm, kg, eps2, coef,
@@ -439,8 +443,10 @@ def _kernel_py(ys, zs, cphi, sphi, w, kvec, zeta, zx, th, weights, wx, xg_arm, k
 #   longest *ordinary* edge (length ≤ ``_LEAN_EDGE_CAP`` times the median edge, precomputed:
 #   ``|c| = k |Δη| ≤ k L``), instead of one per edge chosen by a search (the search and the
 #   variable loop length cost branch mispredictions); the few long edges (flat bottom, deck)
-#   keep the per-edge search. Extra terms are below 1.5e-15 of the sum: the moments agree with
-#   :func:`_kernel_py`'s to ~1e-16 relative (tests/test_pressure_fast.py).
+#   keep the per-edge search (the reference's criterion). The row's length aims at a truncation
+#   below ``_LEAN_TOL = 1e-14`` relative at the longest ordinary edge (not 1.5e-15 and two more
+#   terms): the moments agree with :func:`_kernel_py`'s to ~1e-15 relative (most edges are far
+#   shorter; tests/test_pressure_fast.py), the 6dof trajectories to ~1e-13 (tests/test_fast_paths.py).
 _LEAN_EDGE_CAP = 3.0        # ordinary edges: length <= this times the median edge length
 _USE_EXP, _NONE, _SURGE, _TILT, _WAVY = 1, 2, 4, 8, 16     # flag bits of :func:`_lean_py`
 _ROW = 7                    # per-row values of :func:`_lean_row_py`
@@ -452,13 +458,16 @@ def _lean_row_py(cst, tab, heave, roll, pitch, kvec, b, use_exp, row):  # pragma
     sp = math.sin(roll[b])
     th = pitch[b]
     k = kvec[b] if use_exp else 0.0
-    # series length of the ordinary edges (|c| <= k L_cap), the criterion of _n_terms
+    # series length of the ordinary edges (|c| <= k L_cap): J terms with |c|^J / J! < _LEAN_TOL
+    # (the truncation of e^c, relative; that of E_2 is below a third of it); the reference's
+    # 1.5e-15 and two more terms (_n_terms, _kernel_py) would take 12 terms instead of 8 for the
+    # C11 in a ship-length wave (a third of the series' multiply-adds, ~15 % of the kernel)
     cc = k * cst[5]
     nt_fix = 1
     if cc >= 0.5:
-        nt_fix = int(cst[6])
+        nt_fix = int(cst[6]) + 2
     else:
-        while cc >= tab[1, nt_fix]:
+        while cc >= tab[3, nt_fix]:
             nt_fix += 1
     row[0] = cp
     row[1] = sp
@@ -466,7 +475,7 @@ def _lean_row_py(cst, tab, heave, roll, pitch, kvec, b, use_exp, row):  # pragma
     row[3] = cst[0] * cp + cst[2] - heave[b] + th * cst[3]
     row[4] = k
     row[5] = -cst[0] * sp
-    row[6] = nt_fix + 2
+    row[6] = nt_fix
 
 
 def _lean_station_py(geom, stn, cst, tab, row, s, zs_, zxs, flags):  # pragma: no cover - compiled
