@@ -47,19 +47,18 @@ PROFILE_CELLS = 12
 
 
 def _profile(ship, rad, sweep) -> dict:
-    """Milliseconds per distinct-wave gz cell in this process: the whole cell (:func:`run_cells`),
-    its GZ table (``GZSimulator.table``) and its integration (``GZSimulator.run``), the rest
-    being the damping look-up, the summary and the bookkeeping."""
+    """Milliseconds per distinct-wave gz cell in this process: the whole cell (:func:`run_cells`,
+    the dampings cached as in a sweep, where each λ builds its own once), its GZ table
+    (``GZSimulator.table``) and its integration (``GZSimulator.run``), the rest being the step
+    limit, the damping look-up, the summary and the bookkeeping."""
     from rollkit.dynamics.hull import GZSimulator
 
     lam, h, _u, _b, duration, _n = GRIDS["gz_distinct"]
     spec = sweep.SweepSpec(rung="gz", roll_damping="ikeda", duration_s=duration)
     cells = [c for c in sweep.SweepGrid.from_edges(lam, h).cells() if sweep._not_run(ship, spec, c) is None]
     cells = cells[:: max(1, len(cells) // PROFILE_CELLS)][:PROFILE_CELLS]
-    sweep.run_cells(ship, rad, spec, cells)            # dampings cached, loops compiled
-    sweep._clear_caches()
-    sweep.run_cells(ship, rad, spec, cells[:1])        # the damping of the first wave back
-    sweep._GZ_TABLES.clear()
+    sweep.run_cells(ship, rad, spec, cells)            # loops compiled, the dampings cached (once per λ in a sweep)
+    sweep._GZ_TABLES.clear()                           # every cell pays its table
     t0 = time.perf_counter()
     sweep.run_cells(ship, rad, spec, cells)
     total = (time.perf_counter() - t0) / len(cells)

@@ -239,8 +239,9 @@ def test_local_cluster_of_two_workers(ship, tmp_path):
     cloudpickle.register_pickle_by_value(sys.modules[__name__])
     try:
         grid = SweepGrid.from_edges("0.8,1.2", "2,6", "0,5", "0,180")
-        res = run_sweep(ship, grid, SPEC, tmp_path / "s.nc", workers=2, progress=False, radiation_models=RAD,
-                        cell_function=Counting())
+        # scheduler "local": a gz sweep this small would run in process with the default scheduler
+        res = run_sweep(ship, grid, SPEC, tmp_path / "s.nc", scheduler="local", workers=2, progress=False,
+                        radiation_models=RAD, cell_function=Counting())
     finally:
         cloudpickle.unregister_pickle_by_value(sys.modules[__name__])
     assert res.computed == grid.size == 16 and (res.dataset["status"] == 0).all()

@@ -17,10 +17,11 @@ Execution
 ``"tcp://HOST:8786"`` uses an existing scheduler; a :class:`distributed.Client` is used as
 given; ``"synchronous"`` runs every cell in this process (tests, tiny sweeps; no dask needed).
 A small sweep with the default ``scheduler=None`` runs in this process too: when its cells to
-compute make a single task, or on the ``gz`` rung at most :data:`IN_PROCESS_GZ_CELLS` (16)
-cells — a ``LocalCluster`` takes 12–16 s to start its workers (measured: 16 s for 4 gz cells
-against 4 s in this process), more than such a sweep costs in one process. ``"local"`` always
-starts the cluster.
+compute make a single task, or on the ``gz`` rung at most :data:`IN_PROCESS_GZ_CELLS` (64)
+cells — a ``LocalCluster`` takes 2–16 s to start its workers and a few more to warm them up
+(imports, the compiled loops' caches), more than such a sweep costs in one process (a
+distinct-wave gz cell of 600 s costs 25–55 ms, its λ's roll damping ~0.15 s once: issue 21).
+``"local"`` always starts the cluster.
 The radiation model of each speed (:class:`rollkit.hydrodynamics.retardation.RadiationModel`,
 the costly part: 15–25 s from the strip theory) is built once in this process, or taken from
 ``radiation_models`` (a mapping speed → model or a callable, e.g. the command line's cached
@@ -112,7 +113,7 @@ CHUNKS = (16, 16, 8, 8)
 #: version of the parts folder layout
 PARTS_FORMAT = 2
 #: a default-scheduler gz sweep of at most this many cells to compute runs in this process (module docstring)
-IN_PROCESS_GZ_CELLS = 16
+IN_PROCESS_GZ_CELLS = 64
 #: a gz task holds at most this many cells (whole GZ tables; :func:`_gz_tasks`)
 GZ_TASK_CELLS = 8
 #: gz tables are merged into tasks only while every worker keeps at least this many tasks
