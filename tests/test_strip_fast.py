@@ -142,3 +142,34 @@ def test_without_numba_the_numpy_path_gives_the_same_numbers(c11, monkeypatch):
     for key, want in res["False"].items():
         np.testing.assert_array_equal(np.asarray(res["True"][key]), np.asarray(want), err_msg=key)
         _assert_close(np.asarray(getattr(here, key)), np.asarray(want), key)
+
+
+def test_thread_count_respects_the_environment(monkeypatch):
+    """OMP_NUM_THREADS, then NUMBA_NUM_THREADS; one thread in a pytest-xdist worker; else the CPUs allowed."""
+    for name in ("OMP_NUM_THREADS", "NUMBA_NUM_THREADS", "PYTEST_XDIST_WORKER"):
+        monkeypatch.delenv(name, raising=False)
+    allowed = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    assert frank._threads() == allowed
+    monkeypatch.setenv("PYTEST_XDIST_WORKER", "gw0")
+    assert frank._threads() == 1
+    monkeypatch.setenv("NUMBA_NUM_THREADS", "3")
+    assert frank._threads() == 3
+    monkeypatch.setenv("OMP_NUM_THREADS", "2")
+    assert frank._threads() == 2
+    monkeypatch.setenv("OMP_NUM_THREADS", "junk")
+    assert frank._threads() == 3
+
+
+@compiled
+def test_compiled_path_same_numbers_on_any_thread_count(c11, monkeypatch):
+    """Sections split among 1, 2 or 3 threads, (group, chunk) tasks taken as threads free up."""
+    sec = c11.sections
+    omega = np.linspace(0.2, 3.0, 7)
+    monkeypatch.setattr(frank, "FRANK_CHUNK_BYTES", 2 * 2**20)     # several chunks
+    out = []
+    for n in ("1", "2", "3"):
+        monkeypatch.setenv("OMP_NUM_THREADS", n)
+        out.append(_sections(c11, True, omega, "lid", monkeypatch))
+    for other in out[1:]:
+        for key in KEYS:
+            np.testing.assert_array_equal(getattr(other, key), getattr(out[0], key), err_msg=key)

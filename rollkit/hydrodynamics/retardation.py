@@ -99,6 +99,11 @@ Numerics (choices)
   mean). ``a_inf_strip`` keeps the strip theory at ω_max for comparison.
 * The memory convolution is the trapezoidal rule on the lag grid ``τ_k = k dt``, k = 0..N,
   ``N = round(t_c / dt)``, with the kernels evaluated exactly at the lags (no interpolation).
+* Cost: the transforms build only the part of the Filon weights each needs (real for K,
+  imaginary for the sine transform of A∞ and for K_x) and contract only the distinct non-zero
+  elements (``_FAST``; by a compiled loop when numba is available, split among
+  :func:`rollkit.hydrodynamics.strip.frank._threads` threads); ``_FAST = False`` keeps the
+  reference (the complex weights on all 36 elements). Both agree to ~1e-14.
 """
 
 from __future__ import annotations
