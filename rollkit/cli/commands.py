@@ -216,10 +216,66 @@ SHIP_MAX_ROLL0_DEG = 80.0  # the hull rungs' capsize angle
 SHIP_MAX_DT_S = 2.0
 SHIP_DEFAULT_DURATION_S = 1500.0
 SHIP_DEFAULT_ROLL0_DEG = 2.0
-#: Stored float arrays per output sample of one hull run: the trajectory (6), its transposed
-#: copies in the Dataset (6), the wave at G, the time, and about ten temporaries of the
-#: steady-state analysis and of the output writers.
-_SHIP_ARRAYS_PER_SAMPLE = 6 + 6 + 1 + 1 + 10
+#: Float arrays per output sample alive at a hull run's peak, inside the Dataset's assembly and
+#: analysis (rollkit.dynamics.result.ladder_dataset): the trajectory (6), the gz rung's roll
+#: column (1), the time (1), the wave at G (1), the Dataset's contiguous copies of the six
+#: motions (6) and up to ten temporaries of the steady-state analysis over the roll record
+#: (about 8 measured; the output writers after the run need fewer: benchmarks/bench_memory.py).
+_SHIP_ARRAYS_PER_SAMPLE = 6 + 1 + 1 + 1 + 6 + 10
+#: The process before a run's samples, counted in its estimate: the interpreter, NumPy, xarray,
+#: numba's compiled loops, the ship, its radiation model and GZ tables (0.29-0.34 GiB of peak
+#: RSS measured at 600 s, every rung: benchmarks/bench_memory.py).
+_SHIP_PROCESS_BYTES = 512 * 1024**2
+#: The shortest sample interval over the target one, with the default step: the simulators sample
+#: every ``stride = max(1, round(target / dt))`` steps and ``stride * dt / target`` is smallest,
+#: 2/3, just below ``target / dt = 1.5`` (the default step is not known before the radiation model).
+_SHIP_MIN_SAMPLE_FRACTION = 2.0 / 3.0
+
+
+def ship_memory_estimate(duration_s: float, dt_s: float | None = None) -> tuple[int, int, float]:
+    """Samples, peak memory and the longest duration that fits of one ``simulate --ship`` run.
+
+    The simulators store a sample every ``stride`` steps,
+    ``stride = max(1, round(max(dt, min(0.25 s, T/2000)) / dt))``: with ``dt_s`` given that is
+    the interval; without, the default step is not known yet and the interval is bounded below by
+    :data:`_SHIP_MIN_SAMPLE_FRACTION` of the target ``min(0.25 s, T/2000)``. The bytes are
+    ``_SHIP_PROCESS_BYTES + 8 * _SHIP_ARRAYS_PER_SAMPLE * n_samples`` (the run's peak RSS,
+    the process included).
+
+    Parameters
+    ----------
+    duration_s : float
+        Simulated time T [s], > 0.
+    dt_s : float, optional
+        The fixed step given (``--dt-s``) [s].
+
+    Returns
+    -------
+    n_samples : int
+        Stored samples (an upper bound without ``dt_s``).
+    needed_bytes : int
+        The estimated peak memory of the run [B].
+    max_duration_s : float
+        About the longest duration whose estimate stays within
+        :data:`rollkit.dynamics.mathieu.MEMORY_LIMIT_BYTES` at this sample interval [s].
+    """
+    from rollkit.dynamics.mathieu import MEMORY_LIMIT_BYTES
+
+    dur = float(duration_s)
+    target = min(0.25, dur / 2000.0)
+    if dt_s is not None and dt_s > 0:
+        dt = float(dt_s)
+        interval = max(1, int(round(max(dt, target) / dt))) * dt
+        # for the longest duration the target is 0.25 s (the longest runs' interval)
+        long_interval = max(1, int(round(max(dt, 0.25) / dt))) * dt
+    else:
+        interval = _SHIP_MIN_SAMPLE_FRACTION * target
+        long_interval = _SHIP_MIN_SAMPLE_FRACTION * 0.25
+    n_samples = int(dur / interval) + 2
+    per_sample = 8 * _SHIP_ARRAYS_PER_SAMPLE
+    needed = _SHIP_PROCESS_BYTES + per_sample * n_samples
+    fits = max(0.0, (MEMORY_LIMIT_BYTES - _SHIP_PROCESS_BYTES) / per_sample - 2) * long_interval
+    return n_samples, needed, fits
 #: Options of the Mathieu rung and of the hull rungs (each refused on the other's path).
 _MATHIEU_ONLY = ("wave_amplitude_m", "encounter_period_s")
 _SHIP_ONLY = ("rung", "radiation", "roll_damping", "wave_height_m", "wave_length_m", "wave_period_s",
@@ -383,15 +439,12 @@ def _check_ship_flags(args: argparse.Namespace, ship) -> None:
     limit = math.degrees(math.atan(draft / float(ship.lpp_m)))
     _check_number("--pitch0-deg", pitch0, abs(pitch0) < limit,
                   f"an initial pitch with |pitch0| < {limit:.3g} deg (ends immersed or emerged by half the draught)")
-    # the stored samples, before anything is allocated (the simulators sample every max(dt, min(0.25 s, T/2000)))
-    dt_sample = max(args.dt_s or 0.0, min(0.25, dur / 2000.0))
-    n_samples = int(dur / dt_sample) + 2
+    # the run's peak memory, before anything is allocated (ship_memory_estimate)
     from rollkit.dynamics.mathieu import MEMORY_LIMIT_BYTES
 
-    needed = 8 * _SHIP_ARRAYS_PER_SAMPLE * n_samples
+    n_samples, needed, fits = ship_memory_estimate(dur, args.dt_s)
     if needed > MEMORY_LIMIT_BYTES:
-        fits = MEMORY_LIMIT_BYTES / (8 * _SHIP_ARRAYS_PER_SAMPLE) * dt_sample
-        raise ValueError(f"--duration-s = {dur:g}: the run would store {n_samples} samples, about "
+        raise ValueError(f"--duration-s = {dur:g}: the run would store up to {n_samples} samples and need about "
                          f"{needed / 1024**3:.3g} GiB (limit {MEMORY_LIMIT_BYTES / 1024**3:.3g} GiB); "
                          f"expected at most about {fits:.4g} s")
 
