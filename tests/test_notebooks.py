@@ -43,6 +43,10 @@ SMOKE_PARAMETERS: dict[str, dict[str, object]] = {
     "07_hull_diagnosis.ipynb": {"example_tests": [309, 313], "example_duration_s": 400.0,
                                 "candidates": ["kg", "gz_shape"], "radiation_omega_points": 16,
                                 "table2_duration_s": 300.0, "gz_heel_step_deg": 2.0, "gz_n_crest": 16},
+    "08_irregular_seas.ipynb": {"hs_m": [6.0, 10.0], "tp_s": [12.0], "realisations": 2, "duration_s": 600.0,
+                                "settle_s": 100.0, "components": 100, "trace_duration_s": 600.0, "pdf_realisations": 2,
+                                "polar_speeds_kn": [0.0, 10.0], "polar_headings_deg": [0.0, 180.0],
+                                "polar_realisations": 1},
 }
 SMOKE_TIMEOUT = 600  # per cell [s]
 #: what a smoke run must show beyond one figure and the headline: (figures at least, texts in the outputs)
@@ -51,6 +55,7 @@ SMOKE_EXPECTS: dict[str, tuple[int, tuple[str, ...]]] = {
                                               "the paper's question on the")),  # Figs. 3-5, rungs, branches, 8c
     "05_damping_contribution.ipynb": (5, ()),                     # maps, difference, speed maps, polar
     "07_hull_diagnosis.ipynb": (4, ("answer", "Table 2 (measured amplitudes)", "false positives")),
+    "08_irregular_seas.ipynb": (10, ("realised Hm0", "max P(>25 deg)/h", "median largest roll")),  # spectrum, trace, 6 maps, PDF, polar
 }
 
 

@@ -214,3 +214,15 @@ def test_time_trace_roll_and_effective_wave(grim_run):
     _, amp = _artist(fig, "effective_wave").get_data()
     np.testing.assert_allclose(amp, sel["effective_wave_amplitude"].values, rtol=1e-12)
     assert "seed 4" in fig._suptitle.get_text()
+
+
+def test_exceedance_maps_one_column_has_cells_of_positive_width():
+    """A scatter of one Tp (the smoke runs') still draws cells, centred on the value."""
+    p = np.zeros((2, 1, 3))
+    p[1, 0, 0] = 0.2
+    fig = plots.fig_exceedance_maps(_map(("hs", "tp"), ([6.0, 10.0], [12.0]), p))
+    xy = _artist(fig, "map_25").get_coordinates()
+    x0, x1 = xy[0, 0, 0], xy[0, -1, 0]
+    assert x1 - x0 > 0.5 and x0 < 12.0 < x1 and 0.5 * (x0 + x1) == pytest.approx(12.0)
+    y = xy[:, 0, 1]
+    np.testing.assert_allclose(y, [4.0, 8.0, 12.0])   # midpoint 8, ends mirrored

@@ -122,6 +122,16 @@ def fig_spectrum(realised: xr.Dataset, target: Spectrum, *, title: str | None = 
     return fig
 
 
+def _edges(c: np.ndarray) -> np.ndarray:
+    """Cell edges around increasing centres: midpoints, the ends mirrored (one centre: ±10 %, at least ±0.5)."""
+    c = np.asarray(c, float)
+    if c.size == 1:
+        h = max(0.1 * abs(float(c[0])), 0.5)
+        return np.array([c[0] - h, c[0] + h])
+    mid = 0.5 * (c[1:] + c[:-1])
+    return np.concatenate([[2 * c[0] - mid[0]], mid, [2 * c[-1] - mid[-1]]])
+
+
 def _log_norm(values: np.ndarray):
     from matplotlib.colors import LogNorm
 
@@ -158,7 +168,9 @@ def fig_exceedance_maps(ds: xr.Dataset, *, x: str = "tp", y: str = "hs", var: st
     -------
     Figure
         One panel per level sharing one logarithmic colour bar; zero cells in :data:`ZERO_COLOR`
-        (gid ``zero_<level deg>``), the value printed in each cell.
+        (gid ``zero_<level deg>``), the value printed in each cell. Cells span the midpoints
+        between the grid values (a single value: ±10 %, at least ±0.5 in edge units); the
+        coordinates must increase.
     """
     from matplotlib.colors import ListedColormap
 
@@ -168,6 +180,7 @@ def fig_exceedance_maps(ds: xr.Dataset, *, x: str = "tp", y: str = "hs", var: st
     xs = np.asarray(ds[x].values, float) * _EDGE.get(x, 1.0)
     ys = np.asarray(ds[y].values, float) * _EDGE.get(y, 1.0)
     levels = np.degrees(np.asarray(ds["level"].values, float))
+    xe, ye = _edges(xs), _edges(ys)
     with house_style():
         fig, axes = _pyplot().subplots(1, len(levels), figsize=(3.4 * len(levels) + 0.8, 3.4), squeeze=False,
                                        sharey=True)
@@ -176,16 +189,16 @@ def fig_exceedance_maps(ds: xr.Dataset, *, x: str = "tp", y: str = "hs", var: st
             v = vals[:, :, k]
             ax.set_facecolor(NAN_COLOR)
             zero = np.where(v == 0.0, 1.0, np.nan)
-            ax.pcolormesh(xs, ys, np.ma.masked_invalid(zero), cmap=ListedColormap([ZERO_COLOR]), shading="nearest",
+            ax.pcolormesh(xe, ye, np.ma.masked_invalid(zero), cmap=ListedColormap([ZERO_COLOR]), shading="flat",
                           edgecolors="#cccccc", linewidth=0.3, gid=f"zero_{lv:g}")
             pos = np.where(v > 0.0, v, np.nan)
-            mesh = ax.pcolormesh(xs, ys, np.ma.masked_invalid(pos), cmap="magma_r", norm=norm, shading="nearest",
+            mesh = ax.pcolormesh(xe, ye, np.ma.masked_invalid(pos), cmap="magma_r", norm=norm, shading="flat",
                                  gid=f"map_{lv:g}")
             for i, yy in enumerate(ys):
                 for j, xx in enumerate(xs):
                     if np.isfinite(v[i, j]):
                         ax.text(xx, yy, "0" if v[i, j] == 0 else f"{v[i, j]:.2g}", ha="center", va="center",
-                                fontsize=6.5, color="#000000" if not (v[i, j] > 0.3) else "#ffffff")
+                                fontsize=6.5, color="#ffffff" if v[i, j] > 0 and norm(v[i, j]) > 0.55 else "#000000")
             ax.set_title(f"P(roll > {lv:g}°) per hour")
             ax.set_xlabel(AXIS_LABELS.get(x, x))
             if k == 0:
