@@ -89,6 +89,10 @@ STATION_DAMPING_RATIO = 0.05
 #: default steps per encounter period and per natural roll period (the finer wins), and the cap [s]
 STEPS_PER_PERIOD = 60
 MAX_DT_S = 0.25
+#: encounter frequencies of the strip-theory grid an irregular sea's diffraction is interpolated from
+SEA_DIFFRACTION_POINTS = 48
+#: heading bins of an irregular sea's diffraction [rad] (5 deg; one bin for a long-crested sea)
+SEA_DIFFRACTION_HEADING_STEP_RAD = math.radians(5.0)
 #: steps per call of the compiled hull loop (:mod:`rollkit.dynamics.hull_loop`; ``progress`` is called between calls)
 _BLOCK_STEPS = 200
 
@@ -185,19 +189,35 @@ class HullSimulator:
         instantaneous vertical force; the lever's vertical part ``y_G sin φ`` times the small
         horizontal forces is neglected). The viscous damping's amplitude is taken about the
         static heel :attr:`heel_eq`.
+    forces : sequence of ForceModel, optional
+        The force models (:mod:`rollkit.dynamics.forces`), summed in order at every stage;
+        default :func:`~rollkit.dynamics.forces.standard_forces` of ``radiation``. With exactly
+        that list the compiled loop runs; any other list (an added force, a model left out)
+        the Python loop. The list's Radiation model (at most one) sets :attr:`radiation`
+        (``"none"`` without one).
     """
 
     def __init__(self, ship: Ship, rung: str = "6dof", *, speed_m_s: float = 0.0, radiation: str = "memory",
                  roll_damping: ViscousRollDamping | None = None, stretching: str = "wheeler", smith: bool = True,
                  radiation_model: RadiationModel | None = None, capsize_angle_rad: float | None = None,
-                 heel_arm_m: float = 0.0) -> None:
+                 heel_arm_m: float = 0.0, forces: "Sequence[ForceModel] | None" = None) -> None:
         if rung not in RUNG_DOFS:
             raise ValueError(f"rung must be one of {', '.join(RUNG_DOFS)} (the gz rung is GZSimulator), got {rung!r}")
         if radiation not in ("memory", "constant"):
             raise ValueError(f"radiation must be 'memory' or 'constant', got {radiation!r}")
+        if forces is not None and not all(hasattr(m, "force") and hasattr(m, "setup") for m in forces):
+            raise ValueError("forces: expected force models (rollkit.dynamics.forces.ForceModel)")
         if not (math.isfinite(speed_m_s) and speed_m_s >= 0):
             raise ValueError(f"speed must be a finite number >= 0 [m/s], got {speed_m_s:g}")
         self.ship, self.rung, self.speed = ship, rung, float(speed_m_s)
+        from rollkit.dynamics import forces as _forces
+
+        #: the force models summed at every stage (:mod:`rollkit.dynamics.forces`), in this order
+        self.forces = list(forces) if forces is not None else _forces.standard_forces(radiation)
+        kinds = [m.kind for m in self.forces if isinstance(m, _forces.Radiation)]
+        if len(kinds) > 1:
+            raise ValueError("forces: at most one Radiation model")
+        radiation = kinds[0] if kinds else "none"
         self.radiation = radiation
         self.stretching, self.smith = stretching, bool(smith)
         self.roll_damping = roll_damping or ViscousRollDamping()
@@ -348,6 +368,51 @@ class HullSimulator:
             self._diffraction_cache[key] = out if ok else np.zeros(6, complex)
         return self._diffraction_cache[key]
 
+    def _diffraction_components(self, sea) -> np.ndarray:
+        """Diffraction per unit amplitude of each component of an irregular sea, (N, 6) complex about G.
+
+        Strip theory (as :meth:`_diffraction`) on a grid of :data:`SEA_DIFFRACTION_POINTS` encounter
+        frequencies spanning the components' ``|ω_e|`` per heading (headings binned to
+        :data:`SEA_DIFFRACTION_HEADING_STEP_RAD`), cached on the simulator, and interpolated
+        linearly (real and imaginary parts) to each component; components with ``|ω_e| < 1e-3``
+        get none (as a regular wave).
+        """
+        from rollkit.hydrodynamics.strip.ship import ship_coefficients
+
+        we = np.abs(sea.encounter_frequency(self.speed))
+        step = SEA_DIFFRACTION_HEADING_STEP_RAD
+        heads = np.round(np.asarray(sea.heading_rad, float) / step) * step
+        out = np.zeros((sea.n_components, 6), complex)
+        for h in np.unique(heads):
+            sel = (heads == h) & (we >= 1e-3)
+            if not sel.any():
+                continue
+            lo, hi = float(we[sel].min()), float(we[sel].max())
+            grid = np.linspace(lo, hi, SEA_DIFFRACTION_POINTS) if hi > lo * (1 + 1e-9) else np.array([lo])
+            key = ("sea", round(float(h), 12), round(lo, 12), round(hi, 12), grid.size)
+            if key not in self._diffraction_cache:
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore", RollkitWarning)
+                    ds = ship_coefficients(self.ship, grid, self.speed, headings_rad=[float(h)])
+                fd = ds["diffraction_force"].isel(wave_direction=0)
+                ok = ds["excitation_defined"].isel(wave_direction=0).values.astype(bool)
+                f5 = {d: fd.sel(influenced_dof=d).values.astype(complex) for d in ("Sway", "Heave", "Roll", "Pitch", "Yaw")}
+                dx, dz = self.x_g, float(self.ship.kg_m - self.ship.draft_m)
+                tab = np.zeros((grid.size, 6), complex)
+                tab[:, 1], tab[:, 2] = f5["Sway"], f5["Heave"]
+                tab[:, 3] = f5["Roll"] + dz * f5["Sway"]          # M_G = M_O - (r_G - r_O) x F
+                tab[:, 4] = f5["Pitch"] + dx * f5["Heave"]
+                tab[:, 5] = f5["Yaw"] - dx * f5["Sway"]
+                tab[~ok] = 0.0
+                self._diffraction_cache[key] = (grid, tab)
+            grid, tab = self._diffraction_cache[key]
+            for j in range(6):
+                if grid.size == 1:
+                    out[sel, j] = tab[0, j]
+                else:
+                    out[sel, j] = np.interp(we[sel], grid, tab[:, j].real) + 1j * np.interp(we[sel], grid, tab[:, j].imag)
+        return out
+
     # ------------------------------------------------------------------ integration
     def simulate(self, wave: RegularWave | None = None, *, duration_s: float = 1500.0, dt_s: float | None = None,
                  roll0_rad: np.ndarray | float = math.radians(2.0), heave0_m: np.ndarray | float = 0.0,
@@ -365,8 +430,11 @@ class HullSimulator:
 
         Parameters
         ----------
-        wave : RegularWave, optional
-            The wave of every run (None: calm water), unless ``waves`` gives one per run.
+        wave : RegularWave or IrregularSea, optional
+            The wave of every run (None: calm water), unless ``waves`` gives one per run. An
+            :class:`~rollkit.core.seas.IrregularSea` runs the Python loop with the irregular-sea
+            pressure kernel (:mod:`rollkit.hydrostatics.pressure_sea`) and per-component
+            diffraction; a batch is all seas (of one spectrum) or all regular/calm.
         duration_s : float
             Simulated time [s].
         dt_s : float, optional
@@ -377,7 +445,7 @@ class HullSimulator:
             Initial displacements from the calm equilibrium (released at rest); arrays make a batch.
         roll_damping : sequence of ViscousRollDamping, optional
             One per run (default: the simulator's for all).
-        waves : sequence of RegularWave or None, optional
+        waves : sequence of RegularWave, IrregularSea or None, optional
             One wave per run (same speed).
         sample_dt_s : float, optional
             Output sampling [s] (default: every step up to 0.25 s).
@@ -391,7 +459,10 @@ class HullSimulator:
         Returns
         -------
         xarray.Dataset
-            The result schema of the ladder (:func:`rollkit.dynamics.result.summarise`).
+            The result schema of the ladder (:func:`rollkit.dynamics.result.summarise`); for an
+            irregular sea ``wave_height`` is its significant height ``4 √(Σ a²/2)``,
+            ``wave_length`` NaN and ``heading`` the energy-weighted mean; ``attrs["forces"]``
+            names the force models.
 
         Raises
         ------
@@ -411,15 +482,23 @@ class HullSimulator:
             raise ValueError(f"waves and roll_damping must have one entry per run ({nb})")
         if not (math.isfinite(duration_s) and duration_s > 0):
             raise ValueError(f"duration must be > 0 [s], got {duration_s:g}")
+        from rollkit.core.seas import IrregularSea
+        from rollkit.dynamics import forces as _forces
+
         natural = self.natural_frequencies()
         wn = natural["roll"]
-        encs = [abs(w.encounter_frequency(self.speed)) for w in run_waves if w is not None and w.height_m > 0]
-        t_enc = 2 * math.pi / max(encs) if encs and max(encs) > 0 else None
+        seas = [w for w in run_waves if isinstance(w, IrregularSea)]
+        regular = [w for w in run_waves if w is not None and not isinstance(w, IrregularSea)]
+        encs = [abs(w.encounter_frequency(self.speed)) for w in regular if w.height_m > 0]
+        # an irregular sea: the encounter frequency of its most energetic component (step and ramp)
+        sea_encs = [abs(float(w.encounter_frequency(self.speed)[int(np.argmax(w.amplitude_m))])) for w in seas]
+        enc_all = encs + [e for e in sea_encs if e > 0]
+        t_enc = 2 * math.pi / max(enc_all) if enc_all and max(enc_all) > 0 else None
         dt = float(dt_s) if dt_s is not None else default_dt_s(2 * math.pi / wn, t_enc)
         if not (math.isfinite(dt) and 0 < dt <= 2.0):
             raise ValueError(f"dt must lie in (0, 2] s, got {dt:g}")
         # RK4's stability limit for the stiffest mode and damping (refused beyond), the 1 % step (warned)
-        limit = steps.rung_step_limit(self, natural, dampers, max(encs) if encs else None)
+        limit = steps.rung_step_limit(self, natural, dampers, max(enc_all) if enc_all else None)
         if dt_s is None:   # the default step subdivided to the stability limit (refused beyond 100 parts)
             dt = steps.subdivided_default(limit, dt, rung=self.rung)
         steps.check_step(limit, dt, given=dt_s is not None, rung=self.rung)
@@ -428,33 +507,42 @@ class HullSimulator:
         self.ramp_s = float(ramp_s) if ramp_s is not None else (2.0 * t_enc if t_enc else 0.0)
 
         act = self.active
-        # mass matrix, constant damping/stiffness over the active dofs
-        if self.radiation == "memory":
-            A = self.rad.a_inf
-            B = self.rad.b_inf
-            C = self.rad.c_inf
-            omega_c = None
-        else:
-            omega_c = max(encs) if encs else wn
-            omega_c = min(max(omega_c, float(self.rad.omega[0])), float(self.rad.omega[-1]))
-            A, B = self.rad.constant_coefficients(omega_c)
-            C = np.zeros((6, 6))
-        B, C = B.copy(), C + self.station_keeping(A)[1]
-        B += self.station_keeping(A)[0]
+        models = list(self.forces)
+        rows = None if seas else self._wave_rows(run_waves)
+        run = _forces.RunSetup(self, run_waves, dampers, dt, nb, encs, models, {"rows": rows, "natural": natural})
+        # the mass matrix and the constant damping/stiffness of all models, over the active dofs
+        A = np.zeros((6, 6))
+        B = np.zeros((6, 6))
+        C = np.zeros((6, 6))
+        for m in models:
+            a = m.added_mass(run)
+            if a is not None:
+                A = A + a
+            lin = m.linear(run)
+            if lin is not None:
+                B = B + lin[0]
+                C = C + lin[1]
+        for m in models:
+            m.setup(run)
+        rad_model = next((m for m in models if isinstance(m, _forces.Radiation)), None)
+        omega_c = rad_model.omega_c if rad_model is not None else None
+        memory = rad_model.memory if rad_model is not None else None
         Ma = (self.M_rb + A)[np.ix_(act, act)]
         Minv = np.linalg.inv(Ma)
         Ba, Ca = B[np.ix_(act, act)], C[np.ix_(act, act)]
-        memory = self.rad.memory(dt, nb) if self.radiation == "memory" else None
-        fd = [self._diffraction(w) * w.amplitude_m * np.exp(1j * w.phase_rad) if (w is not None and w.height_m > 0)
-              else np.zeros(6, complex) for w in run_waves]
-        fd = np.array(fd)
-        # Re(F_D e^{-i ω_e t}) = Re F_D cos ω_e t + Im F_D sin ω_e t
-        fd_re, fd_im = np.ascontiguousarray(fd.real), np.ascontiguousarray(fd.imag)
-        diffracting = bool(np.any(fd != 0))
-        we_run = np.array([w.encounter_frequency(self.speed) if w is not None else 0.0 for w in run_waves])
-        we_col = we_run[:, None]
-        rows = self._wave_rows(run_waves)
-        damper = RollDampingBatch(dampers)
+        dif = next((m for m in models if isinstance(m, _forces.Diffraction)), None)
+        if dif is not None and dif.single:
+            fd_re, fd_im, we_run = dif.fd_re, dif.fd_im, dif.we_run
+            diffracting = dif.active
+        else:
+            fd_re = fd_im = np.zeros((nb, 6))
+            diffracting = False
+            we_run = np.array([w.encounter_frequency(self.speed) if w is not None and not isinstance(w, IrregularSea)
+                               else 0.0 for w in run_waves])
+        rd = next((m for m in models if isinstance(m, _forces.RollDamping)), None)
+        damper = rd.damper if rd is not None else RollDampingBatch(dampers)
+        before = [m for m in models if not m.after_linear]
+        after = [m for m in models if m.after_linear]
 
         q = np.zeros((nb, 6))
         v = np.zeros((nb, 6))
@@ -469,31 +557,39 @@ class HullSimulator:
         qf_buf, vf_buf = np.zeros((nb, 6)), np.zeros((nb, 6))
         BaT, CaT, MinvT = np.ascontiguousarray(Ba.T), np.ascontiguousarray(Ca.T), np.ascontiguousarray(Minv.T)
 
-        def accel(t, qa, va, mu):
+        def accel(t, qa, va, stage):
             if full:
                 qf, vf = qa, va
             else:
                 qf_buf[:, act] = qa
                 vf_buf[:, act] = va
                 qf, vf = qf_buf, vf_buf
-            F = self._hydro(qf, t, rows)
-            if diffracting:
-                F += self._ramp(t) * (fd_re * np.cos(we_col * t) + fd_im * np.sin(we_col * t))
-            F[:, 3] -= damper.moment(qf[:, 3] - self.heel_eq, vf[:, 3])
+            F = None
+            for m in before:   # the models' forces in the order of the list (the memory after the linear terms)
+                f = m.force(t, qf, vf, stage)
+                if f is not None:
+                    if F is None:
+                        F = f
+                    else:
+                        F += f
+            if F is None:
+                F = np.zeros((qa.shape[0], 6))
             Fa = F if full else F[:, act]
             Fa -= va @ BaT
             Fa -= qa @ CaT
-            if mu is not None:
-                Fa -= mu if full else mu[:, act]
+            for m in after:
+                f = m.force(t, qf, vf, stage)
+                if f is not None:
+                    Fa += f if full else f[:, act]
             return Fa @ MinvT
 
         qa, va = q[:, act].copy(), v[:, act].copy()
         roll_i = int(np.flatnonzero(act == 3)[0])
         monitor = steps.BlowUpMonitor(nb, act.size, dt, [DOFS6[i] for i in act], self.capsize_angle)
-        mu_prev = None
         start, dead_after = 0, None
-        compiled = self._compiled_loop_arguments(memory, damper, rows, act, BaT, CaT, MinvT, fd_re, fd_im,
-                                                 diffracting, we_run)
+        compiled = (self._compiled_loop_arguments(memory, damper, rows, act, BaT, CaT, MinvT, fd_re, fd_im,
+                                                  diffracting, we_run)
+                    if not seas and _forces_are_standard(models) else None)
         if compiled is not None:   # the same loop in machine code, in blocks (rollkit.dynamics.hull_loop)
             from rollkit.dynamics import hull_loop
 
@@ -513,7 +609,8 @@ class HullSimulator:
                     break
                 if status == hull_loop.HANDBACK:   # the Python loop takes this step (and raises its error)
                     break
-            mu_prev = mu_buf.copy() if have_prev[0] else None
+            if rad_model is not None:   # the Python loop goes on from the compiled loop's memory state
+                rad_model._prev = mu_buf.copy() if have_prev[0] else None
         if dead_after is not None:
             start = n_steps
             k = (dead_after + 1) // stride
@@ -521,26 +618,20 @@ class HullSimulator:
                 k += 1
                 traj[k, :, act] = qa.T
             traj[k + 1:] = traj[k]
+        hooked = [m for m in models if type(m).begin_step is not _forces.ForceModel.begin_step]
         for step in range(start, n_steps):
             t = step * dt
-            mu = mu_half = mu_end = None
-            if memory is not None:
+            if hooked:
                 if full:
                     vf, qf = va, qa
                 else:
                     vf, qf = np.zeros((nb, 6)), np.zeros((nb, 6))
                     vf[:, act] = va
                     qf[:, act] = qa
-                memory.push(vf, qf if self.speed > 0 else None)
-                mu = memory.force()
-                # the stages at t + dt/2 and t + dt take mu linearly extrapolated from the last two
-                # steps (holding mu(t) over the step is a first-order lag: ~1 % low heave and pitch
-                # amplitudes at the default step)
-                dmu = mu - mu_prev if mu_prev is not None else 0.0
-                mu_prev = mu
-                mu_half, mu_end = mu + 0.5 * dmu, mu + dmu
-            stage_t, stage_mu = (t, t + 0.5 * dt, t + dt), (mu, mu_half, mu_end)
-            qn, vn = rk4_step(lambda x, v, s: accel(stage_t[s], x, v, stage_mu[s]), qa, va, dt)
+                for m in hooked:   # once per step (the memory's history)
+                    m.begin_step(step, t, qf, vf)
+            stage_t = (t, t + 0.5 * dt, t + dt)
+            qn, vn = rk4_step(lambda x, v, s: accel(stage_t[s], x, v, s), qa, va, dt)
             monitor.step(t + dt, qa, qn, alive)   # a blow-up (non-finite, sawtooth) is an error, not a capsize
             bad = np.abs(qn[:, roll_i]) >= self.capsize_angle
             newly = bad & alive
@@ -568,7 +659,9 @@ class HullSimulator:
         time = np.arange(n_out) * dt * stride
         wave_at_g = np.zeros((nb, n_out))
         for i, w in enumerate(run_waves):
-            if w is not None and w.height_m > 0:
+            if isinstance(w, IrregularSea):
+                wave_at_g[i] = w.phasor_sums(time, w.amplitude_m, self.x_g, 0.0, self.speed)[0].real
+            elif w is not None and w.height_m > 0:
                 wave_at_g[i] = station_wave(self.x_g, 0.0, time, w.amplitude_m, w.k, w.heading_rad, we_run[i],
                                             w.phase_rad)[0]
         from rollkit.dynamics.result import ladder_dataset
@@ -581,10 +674,12 @@ class HullSimulator:
                                      "natural_roll_period_s": 2 * math.pi / wn,
                                      "damping": ";".join(sorted({d.label for d in dampers})),
                                      "integrator": "classical RK4, fixed step; memory extrapolated over a step",
-                                     "ramp_s": self.ramp_s},
-                              per_run={"wave_height": [w.height_m if w is not None else 0.0 for w in run_waves],
-                                       "wave_length": [w.length_m if w is not None else np.nan for w in run_waves],
-                                       "heading": [w.heading_rad if w is not None else np.nan for w in run_waves]})
+                                     "ramp_s": self.ramp_s,
+                                     "forces": ", ".join(getattr(m, "name", type(m).__name__) for m in models)},
+                              per_run={"wave_height": [_wave_height(w) for w in run_waves],
+                                       "wave_length": [w.length_m if w is not None and not isinstance(w, IrregularSea)
+                                                       else np.nan for w in run_waves],
+                                       "heading": [_wave_heading(w) for w in run_waves]})
 
     def _compiled_loop_arguments(self, memory, damper, rows, act, BaT, CaT, MinvT, fd_re, fd_im, diffracting,
                                  we_run) -> tuple | None:
@@ -1035,3 +1130,28 @@ def _check_gz_samples(roll: np.ndarray, capsized: np.ndarray, capsize_t: np.ndar
             if 1 <= k < roll.shape[0]:
                 one = np.array([True])
                 monitor.capsize(float(capsize_t[run]), one, roll[k - 1:k, run], roll[k:k + 1, run])
+
+
+def _wave_height(w) -> float:
+    """Regular wave height, or an irregular sea's significant height ``4 √(Σ a²/2)`` [m]; 0 in calm water."""
+    if w is None:
+        return 0.0
+    return float(w.hs_m) if hasattr(w, "hs_m") else float(w.height_m)
+
+
+def _wave_heading(w) -> float:
+    """Heading of a regular wave, or an irregular sea's energy-weighted mean heading [rad]; NaN in calm water."""
+    if w is None:
+        return float("nan")
+    if hasattr(w, "hs_m"):
+        e = w.amplitude_m**2
+        return float(math.atan2(np.sum(e * np.sin(w.heading_rad)), np.sum(e * np.cos(w.heading_rad))))
+    return float(w.heading_rad)
+
+
+def _forces_are_standard(models) -> bool:
+    """Whether a force list is :func:`rollkit.dynamics.forces.standard_forces` (the compiled loop's pieces)."""
+    from rollkit.dynamics import forces as _f
+
+    kinds = [type(m) for m in models]
+    return kinds == [_f.HydrostaticFroudeKrylov, _f.Diffraction, _f.RollDamping, _f.Radiation, _f.StationKeeping]
