@@ -163,7 +163,6 @@ def test_thread_count_respects_the_environment(monkeypatch):
 @compiled
 def test_compiled_path_same_numbers_on_any_thread_count(c11, monkeypatch):
     """Sections split among 1, 2 or 3 threads, (group, chunk) tasks taken as threads free up."""
-    sec = c11.sections
     omega = np.linspace(0.2, 3.0, 7)
     monkeypatch.setattr(frank, "FRANK_CHUNK_BYTES", 2 * 2**20)     # several chunks
     out = []

@@ -751,7 +751,6 @@ def _solve_chunk(omega: np.ndarray, nodes: np.ndarray, lid: np.ndarray | None, P
     the compiled loop, else by the NumPy reference (:func:`_assemble_reference`).
     """
     K = omega**2 / g
-    use_lid = lid is not None
     if panel_sets is not None:
         A_s, A_a, G_s, G_a = _assemble_fast(K, P_all, nc_all, panel_sets, N)
     else:
