@@ -101,7 +101,8 @@ def test_spectrum_file_and_netcdf_output(cache, capsys, tmp_path):
     (["--sea", "jonswap", "--hs-m", "6"], "needs Tp"),
     (["--sea", "jonswap", "--tp-s", "12"], "needs Hs"),
     (["--sea", "pierson-moskowitz", "--hs-m", "6", "--gamma", "2"], "--gamma"),
-    (["--sea", "jonswap", "--hs-m", "6", "--tp-s", "12", "--rung", "6dof"], "gz rung"),
+    (["--sea", "jonswap", "--hs-m", "6", "--tp-s", "12", "--radiation", "memory"], "--radiation memory"),
+    (["--sea", "jonswap", "--hs-m", "6", "--tp-s", "12", "--heave0-m", "1"], "--heave0-m"),
     (["--sea", "jonswap", "--hs-m", "6", "--tp-s", "12", "--roll-damping", "blended"], "steady amplitude"),
     (["--sea", "jonswap", "--hs-m", "6", "--tp-s", "12", "--components", "3"], "--components"),
     (["--sea", "jonswap", "--hs-m", "-6", "--tp-s", "12"], "--hs-m"),
@@ -149,3 +150,14 @@ def test_sea_state_bad_flags(cache, capsys):
         status = _main(["sea-state", "--ship", SHIP, "--hs-m", "6", "--tp-s", "12", "--duration-s", "1800", *argv])
         _, err = capsys.readouterr()
         assert status != 0 and match in err, (argv, err)
+
+
+@pytest.mark.parametrize("rung", ["3dof", "6dof"])
+def test_simulate_sea_on_the_hull_rungs(cache, capsys, rung, tmp_path):
+    out = tmp_path / "hull.csv"
+    r = _json(capsys, "simulate", "--ship", SHIP, "--sea", "jonswap", "--hs-m", "5", "--tp-s", "12",
+              "--duration-s", "120", "--components", "60", "--rung", rung, "--out", str(out))
+    assert r["rung"] == rung
+    assert r["heave_std_m"] > 0 and r["pitch_std_deg"] > 0
+    header = [ln for ln in out.read_text().splitlines() if not ln.startswith("#")][0].split(",")
+    assert {"time_s", "heave_m", "roll_deg", "pitch_deg", "wave_m"} <= set(header)

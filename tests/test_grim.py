@@ -102,8 +102,8 @@ def test_simulate_sea_dataset_and_refusals(c11, gz):
     for v in ds.data_vars:
         assert ds[v].attrs.get("units") and ds[v].attrs.get("long_name"), v
     assert ds.attrs["sea_spectrum"] == "jonswap" and int(ds["seed"][0]) == 9
-    with pytest.raises(NotImplementedError, match="gz rung"):
-        simulate_sea(c11, [sea], rung="6dof", radiation_model=gz.rad)
+    with pytest.raises(ValueError, match="rung must be"):
+        simulate_sea(c11, [sea], rung="7dof", radiation_model=gz.rad)
     with pytest.raises(ValueError, match="blended"):
         simulate_sea(c11, [sea], roll_damping="blended", radiation_model=gz.rad)
     with pytest.raises(ValueError, match="at least one sea"):

@@ -26,8 +26,9 @@ SEA_DEFAULT_DURATION_S = 10800.0
 def add_sea_arguments(p: argparse.ArgumentParser) -> None:
     """The sea flags of ``simulate`` and ``sea-state`` (``--heading-deg``, ``--speed-kn`` are theirs already)."""
     p.add_argument("--sea", default=None, metavar="jonswap|pierson-moskowitz|FILE.csv",
-                   help="irregular long-crested sea of this spectrum (FILE.csv: columns omega_rad_s,S_m2_s_rad or "
-                        "frequency_hz,S_m2_per_hz); gz rung through Grim's effective wave")
+                   help="irregular sea of this spectrum (FILE.csv: columns omega_rad_s,S_m2_s_rad or "
+                        "frequency_hz,S_m2_per_hz); default rung gz (Grim's effective wave), 3dof/6dof with the sea "
+                        "at the stations")
     p.add_argument("--hs-m", type=float, default=None, help="significant wave height Hs [m] (--sea)")
     p.add_argument("--tp-s", type=float, default=None,
                    help="peak period Tp [s] (--sea; omitted with pierson-moskowitz: the fully developed sea)")
@@ -77,11 +78,7 @@ def _common_checks(args: argparse.Namespace) -> None:
         _check("--heading-deg", args.heading_deg, math.isfinite(args.heading_deg), "a finite heading in degrees")
     if args.dt_s is not None:
         _check("--dt-s", args.dt_s, math.isfinite(args.dt_s) and 0 < args.dt_s <= 0.25, "a time step in (0, 0.25] s")
-    rung = args.rung or "gz"
-    if rung != "gz":
-        raise ValueError(f"--rung {rung}: irregular seas run on the gz rung (Grim's effective wave) only so far; the "
-                         "3dof/6dof pressure kernel integrates one exponential decay per run")
-    args.rung = rung
+    args.rung = args.rung or "gz"
     damping = args.roll_damping or "ikeda"
     if damping == "blended":
         raise ValueError("--roll-damping blended iterates on a steady amplitude, which an irregular sea does not have; "
@@ -122,10 +119,15 @@ def _write_sea_run(ds, path: str, meta: dict) -> None:
         io.write_netcdf(out, path)
         return
     run = ds.isel(run=0)
-    cols = [("time_s", run["time"].values, 3), ("roll_deg", np.degrees(run["roll"].values), 5),
-            ("effective_wave_amplitude_m", run["effective_wave_amplitude"].values, 5),
-            ("effective_wave_crest_m", run["effective_wave_crest"].values, 4),
-            ("wave_m", run["wave"].values, 5)]
+    cols = [("time_s", run["time"].values, 3)]
+    for name, col, scale, digits in (("surge", "surge_m", 1.0, 5), ("sway", "sway_m", 1.0, 5),
+                                     ("heave", "heave_m", 1.0, 5), ("roll", "roll_deg", 180 / math.pi, 5),
+                                     ("pitch", "pitch_deg", 180 / math.pi, 5), ("yaw", "yaw_deg", 180 / math.pi, 5),
+                                     ("effective_wave_amplitude", "effective_wave_amplitude_m", 1.0, 5),
+                                     ("effective_wave_crest", "effective_wave_crest_m", 1.0, 4),
+                                     ("wave", "wave_m", 1.0, 5)):
+        if name in run:
+            cols.append((col, run[name].values * scale, digits))
     stacked = np.column_stack([c[1] for c in cols])
     if not np.all(np.isfinite(stacked)):
         raise ValueError(f"--out {path}: the simulation produced non-finite values (nothing written)")
@@ -144,12 +146,16 @@ def simulate_sea_command(args: argparse.Namespace) -> int:
     """``rollkit simulate --ship SHIP.json --sea ...``: one realisation, its statistics (text or JSON)."""
     start = time.perf_counter()
     for dest, flag in (("wave_height_m", "--wave-height-m"), ("wave_length_m", "--wave-length-m"),
-                       ("wave_period_s", "--wave-period-s"), ("heave0_m", "--heave0-m"), ("pitch0_deg", "--pitch0-deg")):
+                       ("wave_period_s", "--wave-period-s")):
         if getattr(args, dest, None) is not None:
-            raise ValueError(f"{flag}: a regular-wave or hull-rung flag; with --sea the sea is irregular on the gz rung")
-    if getattr(args, "radiation", None) not in (None, "constant"):
-        raise ValueError("--radiation memory: the gz rung takes A44 and B44 at the natural roll frequency (constant)")
+            raise ValueError(f"{flag}: a regular-wave flag; with --sea the sea is irregular (give --hs-m/--tp-s)")
+    for dest, flag in (("heave0_m", "--heave0-m"), ("pitch0_deg", "--pitch0-deg")):
+        if getattr(args, dest, None) is not None:
+            raise ValueError(f"{flag}: irregular-sea runs start from the calm equilibrium with an initial roll only")
     _common_checks(args)
+    if args.rung == "gz" and getattr(args, "radiation", None) not in (None, "constant"):
+        raise ValueError("--radiation memory: the gz rung takes A44 and B44 at the natural roll frequency (constant); "
+                         "use --rung 3dof or 6dof for the memory form")
     spectrum, comps, seed = _sea_inputs(args)
     roll0 = 2.0 if args.roll0_deg is None else args.roll0_deg
     _check("--roll0-deg", roll0, math.isfinite(roll0) and abs(roll0) < 60.0, "an initial roll with |roll0| < 60 deg")
@@ -176,21 +182,23 @@ def simulate_sea_command(args: argparse.Namespace) -> int:
                         g=float(ship.g_m_s2))
     rad = _radiation_model(ship, args.ship, speed)
     t_sim = time.perf_counter()
-    ds = simulate_sea(ship, [sea], roll_damping=kind, coefficients=coefficients, speed_m_s=speed,
+    ds = simulate_sea(ship, [sea], rung=args.rung, roll_damping=kind, coefficients=coefficients, speed_m_s=speed,
                       duration_s=args.duration_s, dt_s=args.dt_s, roll0_rad=math.radians(roll0), radiation_model=rad,
-                      decay_radiation=getattr(args, "decay_radiation", None) or "rung")
+                      decay_radiation=getattr(args, "decay_radiation", None) or "rung",
+                      radiation=getattr(args, "radiation", None) or "memory")
     t_sim = time.perf_counter() - t_sim
-    # the elevation at midship in the ship's frame, sampled with the roll: the realised sea
-    wave = sea.phasor_sums(ds["time"].values, sea.amplitude_m, 0.0, 0.0, speed)[0].real
-    ds["wave"] = (("run", "time"), wave[None, :])
-    ds["wave"].attrs.update(units="m", long_name="wave elevation at midship (earth axes moving with the ship)")
+    if "wave" not in ds:   # gz: the elevation at midship in the ship's frame, sampled with the roll
+        wave = sea.phasor_sums(ds["time"].values, sea.amplitude_m, 0.0, 0.0, speed)[0].real
+        ds["wave"] = (("run", "time"), wave[None, :])
+        ds["wave"].attrs.update(units="m", long_name="wave elevation at midship (earth axes moving with the ship)")
+    wave = ds["wave"].values[0]
     run = ds.isel(run=0)
     cap = float(ds.attrs["capsize_angle_rad"])
     st = roll_statistics(run["time"].values, run["roll"].values, capsized=bool(run["capsized"]),
                          capsize_time_s=float(run["capsize_time"]), capsize_angle_rad=cap)
     deg = 180.0 / math.pi
     result = {
-        "ship": ship.name, "rung": "gz", "rung_detail": ds.attrs["rung"], "damping": ds.attrs["damping"],
+        "ship": ship.name, "rung": args.rung, "rung_detail": ds.attrs["rung"], "damping": ds.attrs["damping"],
         "sea": {"spectrum": spectrum.name, **spectrum.parameters, "components": comps, "seed": seed,
                 "heading_deg": math.degrees(heading), "spreading_s": args.spreading_s,
                 "hs_components_m": sea.hs_m, "hs_realised_m": 4.0 * float(np.std(wave))},
@@ -200,14 +208,17 @@ def simulate_sea_command(args: argparse.Namespace) -> int:
         "exceedances": {f"{lv:g}": {"events": e, "half_cycles": h}
                         for lv, e, h in zip(st["levels_deg"], st["events"], st["half_cycles"])},
         "capsized": bool(run["capsized"]), "capsize_time_s": float(run["capsize_time"]) if bool(run["capsized"]) else None,
-        "grim_clipped_fraction": float(ds.attrs["grim_clipped_fraction"]),
+        "grim_clipped_fraction": float(ds.attrs["grim_clipped_fraction"]) if "grim_clipped_fraction" in ds.attrs else None,
         "data": "synthetic sea (a seeded realisation of the spectrum) on the ship file's hull",
         "wall_s": time.perf_counter() - start, "simulation_wall_s": t_sim,
     }
     if result["sea"].get("normalise") is not None:
         result["sea"].pop("a_gamma", None)
+    if args.rung != "gz":
+        result["heave_std_m"] = float(np.std(run["heave"].values))
+        result["pitch_std_deg"] = float(np.std(run["pitch"].values)) * deg
     if args.out:
-        meta = {"source": "rollkit simulate --ship --sea", "ship": ship.name, "ship_file": args.ship, "rung": "gz",
+        meta = {"source": "rollkit simulate --ship --sea", "ship": ship.name, "ship_file": args.ship, "rung": args.rung,
                 "rung_detail": ds.attrs["rung"], "damping": ds.attrs["damping"], "sea_spectrum": spectrum.name,
                 **{f"sea_{k}": v for k, v in spectrum.parameters.items()}, "sea_components": comps, "sea_seed": seed,
                 "heading_deg": math.degrees(heading), "speed_kn": args.speed_kn or 0.0,
@@ -222,7 +233,8 @@ def simulate_sea_command(args: argparse.Namespace) -> int:
         sea_line = (f"{spectrum.name} Hs {spectrum.parameters.get('hs_m', float('nan')):.3g} m, "
                     f"Tp {spectrum.parameters.get('tp_s', float('nan')):.3g} s" if spectrum.name != "file"
                     else f"spectrum file {spectrum.parameters['path']}")
-        print(f"{ship.name}, gz rung (Grim's effective wave), {sea_line}, {comps} components, seed {seed}, "
+        rung_text = "gz rung (Grim's effective wave)" if args.rung == "gz" else f"{args.rung} rung"
+        print(f"{ship.name}, {rung_text}, {sea_line}, {comps} components, seed {seed}, "
               f"heading {math.degrees(heading):g} deg, {args.speed_kn or 0.0:g} kn, {args.duration_s:g} s, "
               f"damping {result['damping']}:\n"
               f"  roll std {result['roll_std_deg']:.2f} deg, largest {result['max_roll_deg']:.1f} deg"
@@ -235,7 +247,7 @@ def simulate_sea_command(args: argparse.Namespace) -> int:
 def add_sea_state_parser(sub) -> argparse.ArgumentParser:
     """The ``sea-state`` subcommand."""
     p = sub.add_parser("sea-state", help="short-term roll statistics of a sea state: the probability per hour of "
-                                         "rolling beyond 25/30/40 deg, from realisations (gz rung, Grim's wave)")
+                                         "rolling beyond 25/30/40 deg, from realisations (default gz rung, Grim's wave)")
     p.add_argument("--ship", required=True, metavar="SHIP.json", help="ship file")
     add_sea_arguments(p)
     p.set_defaults(sea="jonswap")
@@ -245,7 +257,8 @@ def add_sea_state_parser(sub) -> argparse.ArgumentParser:
                    help="start-up part left out of the statistics [s] (default 300)")
     p.add_argument("--heading-deg", type=float, default=None, help="mean wave heading [deg]: 0 following, 180 head")
     p.add_argument("--speed-kn", type=float, default=None, help="forward speed [kn] (default 0)")
-    p.add_argument("--rung", choices=["gz", "3dof", "6dof"], default=None, help="hull rung (gz only so far)")
+    p.add_argument("--rung", choices=["gz", "3dof", "6dof"], default=None,
+                   help="gz (default: Grim's effective wave) or 3dof/6dof (the sea at the stations, ~50x slower)")
     p.add_argument("--roll-damping", default=None, metavar="none|ikeda|decay|FILE.json",
                    help="viscous roll damping (default ikeda)")
     p.add_argument("--decay", nargs="+", default=[], metavar="REC.csv", help="decay records (--roll-damping decay)")
@@ -284,7 +297,7 @@ def sea_state_command(args: argparse.Namespace) -> int:
 
     ship = load_ship(args.ship)
     speed = (args.speed_kn or 0.0) * KNOT_M_S
-    spec = SeaSpec(rung="gz", roll_damping=kind, duration_s=float(args.duration_s), components=comps,
+    spec = SeaSpec(rung=args.rung, roll_damping=kind, duration_s=float(args.duration_s), components=comps,
                    heading_rad=math.radians(args.heading_deg or 0.0), speed_m_s=speed, spreading_s=args.spreading_s,
                    dt_s=args.dt_s, settle_s=float(args.settle_s), coefficients=coefficients)
     rad = _radiation_model(ship, args.ship, speed)
@@ -294,7 +307,7 @@ def sea_state_command(args: argparse.Namespace) -> int:
         io.write_netcdf(ds, args.out)
     deg = 180.0 / math.pi
     levels = [round(float(x) * deg, 9) for x in ds["level"].values]
-    result = {"ship": ship.name, "rung": "gz", "damping": ds.attrs["damping"], "spectrum": spectrum.name,
+    result = {"ship": ship.name, "rung": args.rung, "damping": ds.attrs["damping"], "spectrum": spectrum.name,
               **{k: v for k, v in spectrum.parameters.items() if k in ("hs_m", "tp_s", "gamma", "path")},
               "realisations": int(args.realisations), "duration_s": float(args.duration_s),
               "exposure_h": float(ds.attrs["exposure_h"]), "heading_deg": args.heading_deg or 0.0,
@@ -313,7 +326,8 @@ def sea_state_command(args: argparse.Namespace) -> int:
     if args.json:
         _print_json(result)
     else:
-        lines = [f"{ship.name}, gz rung (Grim's effective wave), {spectrum.name} "
+        rung_text = "gz rung (Grim's effective wave)" if args.rung == "gz" else f"{args.rung} rung"
+        lines = [f"{ship.name}, {rung_text}, {spectrum.name} "
                  + (f"Hs {result.get('hs_m', float('nan')):.3g} m Tp {result.get('tp_s', float('nan')):.3g} s"
                     if "hs_m" in result else f"spectrum file {result.get('path')}")
                  + f", {args.realisations} x {args.duration_s:g} s ({result['exposure_h']:.1f} h after start-up), "

@@ -131,6 +131,16 @@ class IrregularSea:
         """``ω_e,i = ω_i - k_i U cos β_i`` [rad/s] (negative: the component moves aft)."""
         return self.omega_rad_s - self.k_rad_m * float(speed_m_s) * np.cos(self.heading_rad)
 
+    def reference_encounter_frequency(self, speed_m_s: float = 0.0) -> float:
+        """``|ω_e|`` [rad/s] of the sea's peak: the spectrum's peak frequency when the sea was drawn
+        from one (``metadata["peak_omega_rad_s"]``: the same for every seed, so that realisations
+        share their default time step), else the largest component's; at the energy-weighted
+        mean heading. The simulators' default step and start-up ramp use it."""
+        w = float(self.metadata.get("peak_omega_rad_s", self.omega_rad_s[int(np.argmax(self.amplitude_m))]))
+        e = self.amplitude_m**2
+        beta = math.atan2(float(np.sum(e * np.sin(self.heading_rad))), float(np.sum(e * np.cos(self.heading_rad))))
+        return abs(w - w * w / self.g * float(speed_m_s) * math.cos(beta))
+
     @property
     def hs_m(self) -> float:
         """Significant height of the components, ``4 √(Σ a_i²/2)`` [m] (the record's expectation)."""
@@ -424,6 +434,7 @@ def irregular_sea(spectrum: Spectrum, *, components: int = 200, seed: int = 1, h
         heading = _spreading_directions(rng, n, float(heading_rad), float(spreading_s))
     amplitude = np.sqrt(2.0 * np.asarray(spectrum(omega), float) * dw)
     meta = {"spectrum": spectrum.name, **{f"spectrum_{k}": v for k, v in spectrum.parameters.items()},
+            "peak_omega_rad_s": spectrum.peak_frequency_rad_s,
             "components": n, "seed": int(seed), "spacing": spacing, "mean_heading_rad": float(heading_rad),
             "spreading_s": "none (long-crested)" if spreading_s is None else float(spreading_s)}
     return IrregularSea(amplitude, omega, heading, phase, g, meta)

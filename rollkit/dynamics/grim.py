@@ -233,8 +233,8 @@ class GrimSimulator:
             The sea of each run.
         duration_s, dt_s, roll0_rad, roll_damping, sample_dt_s
             As :meth:`GZSimulator.run`; the default step is 1/60 of the shorter of the natural
-            roll period and the encounter period of the spectrum's largest component, at most
-            0.25 s. ``sample_dt_s`` defaults to 0.5 s (whole steps).
+            roll period and the encounter period of the sea's peak
+            (:meth:`IrregularSea.reference_encounter_frequency`), at most 0.25 s. ``sample_dt_s`` defaults to 0.5 s (whole steps).
         radiation_frequency_rad_s
             Frequency of ``A44``, ``B44`` [rad/s]; default the natural roll frequency
             (:meth:`GZSimulator.roll_frequency` in calm water).
@@ -262,8 +262,8 @@ class GrimSimulator:
         inertia = float(g.ship.roll_inertia_kg_m2) + a[3, 3]
         b44 = b[3, 3]
         wn = math.sqrt(g.mass * g.g * float(g.ship.gm_m) / inertia)
-        # encounter period of each sea's most energetic component
-        we = [abs(float(s.encounter_frequency(g.speed)[int(np.argmax(s.amplitude_m))])) for s in seas]
+        # encounter period of each sea's peak (the spectrum's: the same for every realisation)
+        we = [s.reference_encounter_frequency(g.speed) for s in seas]
         te = min((2 * math.pi / w for w in we if w > 0), default=None)
         dt = float(dt_s) if dt_s is not None else default_dt_s(2 * math.pi / wn, te)
         if not (math.isfinite(dt) and dt > 0):

@@ -490,8 +490,8 @@ class HullSimulator:
         seas = [w for w in run_waves if isinstance(w, IrregularSea)]
         regular = [w for w in run_waves if w is not None and not isinstance(w, IrregularSea)]
         encs = [abs(w.encounter_frequency(self.speed)) for w in regular if w.height_m > 0]
-        # an irregular sea: the encounter frequency of its most energetic component (step and ramp)
-        sea_encs = [abs(float(w.encounter_frequency(self.speed)[int(np.argmax(w.amplitude_m))])) for w in seas]
+        # an irregular sea: the encounter frequency of its peak (step and ramp; the same for every seed)
+        sea_encs = [w.reference_encounter_frequency(self.speed) for w in seas]
         enc_all = encs + [e for e in sea_encs if e > 0]
         t_enc = 2 * math.pi / max(enc_all) if enc_all and max(enc_all) > 0 else None
         dt = float(dt_s) if dt_s is not None else default_dt_s(2 * math.pi / wn, t_enc)

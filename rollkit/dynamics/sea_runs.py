@@ -1,10 +1,11 @@
 """Hull runs in irregular seas: :func:`simulate_sea`, the irregular-sea counterpart of
 :func:`rollkit.dynamics.ladder.simulate_ship`.
 
-Rungs: ``gz`` through Grim's effective wave (:class:`rollkit.dynamics.grim.GrimSimulator`). The
-3dof and 6dof rungs do not take an irregular sea yet (their pressure kernel integrates one
-exponential decay per run: a sum of components needs the per-component decay); they raise
-``NotImplementedError`` naming the gz rung.
+Rungs: ``gz`` through Grim's effective wave (:class:`rollkit.dynamics.grim.GrimSimulator`);
+``3dof`` and ``6dof`` with the sea itself at the stations
+(:class:`rollkit.dynamics.hull.HullSimulator` and its force models: the irregular-sea pressure
+kernel of :mod:`rollkit.hydrostatics.pressure_sea`, per-component diffraction; the Python step
+loop, some 50x slower than Grim's wave).
 """
 
 from __future__ import annotations
@@ -31,7 +32,8 @@ def simulate_sea(ship: Ship, seas: IrregularSea | Sequence[IrregularSea], *, run
                  duration_s: float = 10800.0, dt_s: float | None = None, roll0_rad: float = math.radians(2.0),
                  smith: bool = True, radiation_model: RadiationModel | None = None,
                  capsize_angle_rad: float | None = None, amplitude_step_m: float | None = None,
-                 sample_dt_s: float | None = None, decay_radiation: str = "rung") -> xr.Dataset:
+                 sample_dt_s: float | None = None, decay_radiation: str = "rung", radiation: str = "memory",
+                 progress=None) -> xr.Dataset:
     """Simulate one run per sea (realisations) of the ship in irregular seas.
 
     Parameters
@@ -41,7 +43,7 @@ def simulate_sea(ship: Ship, seas: IrregularSea | Sequence[IrregularSea], *, run
     seas
         One :class:`~rollkit.core.seas.IrregularSea` per run.
     rung
-        ``"gz"`` (Grim's effective wave); ``"3dof"``/``"6dof"`` raise ``NotImplementedError``.
+        ``"gz"`` (Grim's effective wave), ``"3dof"`` or ``"6dof"`` (the sea at the stations).
     roll_damping, coefficients, decay_radiation
         As :func:`~rollkit.dynamics.ladder.simulate_ship`, without ``blended``; Ikeda's damping is
         taken at the natural roll frequency.
@@ -50,24 +52,28 @@ def simulate_sea(ship: Ship, seas: IrregularSea | Sequence[IrregularSea], *, run
     amplitude_step_m
         Amplitude step of Grim's GZ tables [m] (default :data:`rollkit.dynamics.grim.AMPLITUDE_STEP_M`).
     sample_dt_s
-        Output sample interval [s] (default 0.5 s, in whole steps).
+        Output sample interval [s] (default 0.5 s in whole steps on gz; the hull rungs' default).
+    radiation
+        ``memory`` or ``constant`` on the 3dof/6dof rungs (the gz rung takes A44, B44 at the natural
+        roll frequency).
+    progress
+        ``progress(step, n_steps)`` of the 3dof/6dof rungs.
 
     Returns
     -------
     xarray.Dataset
-        ``roll``, ``effective_wave_amplitude`` and ``effective_wave_crest`` over ``(run, time)``;
-        ``capsized`` and ``capsize_time`` over ``run``; attributes: ship, rung, damping, step,
-        natural roll period, the sea's metadata (of the first run) and each run's ``seed``.
+        gz: ``roll``, ``effective_wave_amplitude`` and ``effective_wave_crest`` over ``(run, time)``;
+        3dof/6dof: the ladder's schema (:mod:`rollkit.dynamics.result`: every motion, ``wave`` at
+        G). Both: ``capsized`` and ``capsize_time`` over ``run``, each run's ``seed``; attributes:
+        ship, rung, damping, step, natural roll period, ``capsize_angle_rad`` and the sea's
+        metadata (of the first run).
     """
     from rollkit.dynamics import grim
     from rollkit.dynamics.hull import GZSimulator
     from rollkit.dynamics.ladder import roll_damping_for
 
     seas = [seas] if isinstance(seas, IrregularSea) else list(seas)
-    if rung in ("3dof", "6dof"):
-        raise NotImplementedError(f"the {rung} rung does not take an irregular sea yet (its pressure kernel has one "
-                                  "exponential decay per run); use the gz rung (Grim's effective wave)")
-    if rung != "gz":
+    if rung not in ("gz", "3dof", "6dof"):
         raise ValueError(f"rung must be gz, 3dof or 6dof, got {rung!r}")
     if roll_damping not in SEA_DAMPING_KINDS:
         raise ValueError(f"roll damping in an irregular sea must be one of {', '.join(SEA_DAMPING_KINDS)}, got "
@@ -76,6 +82,9 @@ def simulate_sea(ship: Ship, seas: IrregularSea | Sequence[IrregularSea], *, run
     changes = dict(getattr(ship, "model_changes", None) or {})
     tcg = float(getattr(ship, "tcg_m", 0.0) or 0.0)
     rad = radiation_model if radiation_model is not None else RadiationModel.from_ship(ship, speed_m_s)
+    if rung != "gz":
+        return _hull_sea(ship, seas, rung, roll_damping, coefficients, speed_m_s, duration_s, dt_s, roll0_rad, smith,
+                         rad, capsize_angle_rad, sample_dt_s, decay_radiation, changes, tcg, progress, radiation)
     from rollkit.dynamics.restoring import RestoringChange
 
     restoring = RestoringChange(heel_arm_m=tcg, **changes) if (tcg or changes) else None
@@ -114,3 +123,29 @@ def simulate_sea(ship: Ship, seas: IrregularSea | Sequence[IrregularSea], *, run
                   if k != "seed"})
     ds.attrs.update(attrs)
     return ds
+
+
+def _hull_sea(ship, seas, rung, roll_damping, coefficients, speed, duration_s, dt_s, roll0_rad, smith, rad,
+              capsize_angle_rad, sample_dt_s, decay_radiation, changes, tcg, progress, radiation) -> xr.Dataset:
+    """:func:`simulate_sea` on the 3dof/6dof rungs (HullSimulator with the standard force models)."""
+    from rollkit.dynamics.hull import HullSimulator
+    from rollkit.dynamics.ladder import roll_damping_for
+
+    if changes:
+        raise ValueError(f"{ship.source or ship.name}: model_changes ({', '.join(sorted(changes))}) change the gz "
+                         f"rung's restoring in waves and have no hull meaning; the {rung} rung cannot take them")
+    sim = HullSimulator(ship, rung, speed_m_s=speed, radiation=radiation, smith=smith, radiation_model=rad,
+                        capsize_angle_rad=capsize_angle_rad, heel_arm_m=tcg)
+    omega = sim.natural_frequencies()["roll"]
+    damping = roll_damping_for(roll_damping, ship, rad, omega=omega, speed_m_s=speed, coefficients=coefficients,
+                               simulator=sim, decay_radiation=decay_radiation)
+    sim.roll_damping = damping
+    ds = sim.simulate(None, waves=seas, duration_s=duration_s, dt_s=dt_s, roll0_rad=roll0_rad, analyse=False,
+                      sample_dt_s=sample_dt_s, progress=progress)
+    ds = ds.assign(seed=("run", [int(s.metadata.get("seed", -1)) for s in seas]))
+    ds["seed"].attrs.update(units="1", long_name="seed of the sea realisation (-1: not generated from a seed)")
+    ds.attrs.update({"rung": rung, "capsize_angle_rad": float(sim.capsize_angle), "ship": ship.name})
+    ds.attrs.update({f"sea_{k}": (v if isinstance(v, (int, float, str)) else str(v)) for k, v in seas[0].metadata.items()
+                     if k != "seed"})
+    return ds
+
