@@ -106,8 +106,9 @@ def _sea_py(geom, stn, cst, tab, heave, roll, pitch, zeta, zx, kappa, cj, dj, ou
     The geometry, station and constant arrays are :class:`HullPressure`'s packed ones (as the
     lean kernel's, :func:`rollkit.hydrostatics.pressure._lean_py`); ``tab`` its series table. Per edge
     and basis exponential the moments ``e^{κ b0} E_n(c)``: Taylor series of ``E_2`` and ``e^c`` with
-    the downward recurrence for ``|c| < 0.5`` (series length by the c-terms criterion of each
-    edge), the upward recurrence above.
+    the downward recurrence for ``|c| < 0.5`` (series length by the c-terms criterion: per basis
+    exponential for the ordinary edges, whose ``|c| ≤ κ L_cap``, per edge for the long ones), the
+    upward recurrence above.
     """
     nb = heave.shape[0]
     ns = geom.shape[1]
@@ -119,6 +120,16 @@ def _sea_py(geom, stn, cst, tab, heave, roll, pitch, zeta, zx, kappa, cj, dj, ou
     xrl = cst[3]
     rg = cst[4]
     n_max = int(cst[6]) + 2
+    lcap = cst[5]
+    # series length per basis exponential for the ordinary edges (|c| <= kappa L_cap, the lean
+    # kernel's rule); the long edges (flat bottom, deck) search their own
+    nt_fix = np.empty(nj, np.int64)
+    for j in range(nj):
+        cc = kappa[j] * lcap
+        nt = 1
+        while nt < n_max - 2 and cc >= tab[1, nt]:
+            nt += 1
+        nt_fix[j] = nt + 2
     e0 = np.empty(nj)
     i0 = np.empty(nj)
     i12 = np.empty(nj)
@@ -175,10 +186,13 @@ def _sea_py(geom, stn, cst, tab, heave, roll, pitch, zeta, zx, kappa, cj, dj, ou
                         ac = abs(c)
                         ej = e0[j]
                         if ac < 0.5:
-                            nt = 1
-                            while nt < n_max - 2 and ac >= tab[1, nt]:
-                                nt += 1
-                            nt += 2
+                            if geom[2, s, v] != 0.0:     # a long edge: its own series length
+                                nt = 1
+                                while nt < n_max - 2 and ac >= tab[1, nt]:
+                                    nt += 1
+                                nt += 2
+                            else:
+                                nt = nt_fix[j]
                             p2 = 0.0
                             q = 0.0
                             for t in range(nt - 1, -1, -1):
