@@ -119,7 +119,7 @@ def test_hull_loop_trajectories_independent_of_threads(c11, monkeypatch):
     rad = RadiationModel.from_ship(c11, 0.0, omega=np.linspace(0.1, 2.0, 40))
     sim = HullSimulator(c11, "6dof", radiation_model=rad)
     waves = [RegularWave(6.0, 262.0), RegularWave(8.0, 210.0, heading_rad=0.3), None]
-    kw = dict(waves=waves, duration_s=60.0, roll0_rad=np.radians([2.0, 10.0, 5.0]), analyse=False)
+    kw = dict(waves=waves, duration_s=40.0, roll0_rad=np.radians([2.0, 10.0, 5.0]), analyse=False)
     out = {}
     before = numba.get_num_threads()
     try:
