@@ -10,10 +10,13 @@ Grids on the reconstructed C11 at 0 kn in following seas with Ikeda's viscous ro
 * ``gz_speed_heading``: λ/Lpp 0.8-1.4 at H 6 m × 0, 5, 10 kn × heading 0 and 180 deg, 600 s: 24
   cells sharing 4 GZ-in-waves tables (a worker keeps the tables it built);
 * ``gz_distinct`` (issue 21's figure): λ/Lpp 0.6–1.6 (11) × H 2–10 m (9), 600 s: 99 cells on
-  99 distinct waves, each paying its own GZ-in-waves table, timed twice in this run from cold
-  worker caches: the per-cell reference (one cell a task, summarised from its Dataset:
-  :func:`rollkit.lab.sweep.run_cells_reference` with ``GZ_TASK_CELLS = 1``) and the fast path
-  (:func:`rollkit.lab.sweep.run_cells`: tasks of whole tables, the summary from the run's arrays).
+  99 distinct waves, each paying its own GZ-in-waves table, timed in this run from cold
+  worker caches, twice each (reference, fast, fast, reference; the better of each pair is the
+  figure): the per-cell reference (one cell a task, summarised from its Dataset, the tasks of a
+  GZ table preferring a worker: :func:`rollkit.lab.sweep.run_cells_reference` with
+  ``GZ_TASK_CELLS = 1`` and ``GZ_AFFINITY = "table"``) and the fast path
+  (:func:`rollkit.lab.sweep.run_cells`: tasks of whole tables, the summary from the run's arrays,
+  the tasks of a roll damping preferring a worker).
 
 Runs per minute is computed cells over the wall time of the :func:`run_sweep` call (the
 radiation model from the command line's cache, its transfer to the workers, the parts folder
@@ -42,6 +45,10 @@ GRIDS = {"gz": ("0.8,1.0,1.2,1.4", "6,8", "0", "0", 600.0, 1),
          "gz_speed_heading": ("0.8,1.0,1.2,1.4", "6", "0,5,10", "0,180", 600.0, 1),
          "gz_distinct_reference": ("0.6:1.6:11", "2:10:9", "0", "0", 600.0, 1),
          "gz_distinct": ("0.6:1.6:11", "2:10:9", "0", "0", 600.0, 1)}
+#: the order the sweeps run in: the distinct-wave pair twice, reference-fast-fast-reference
+#: (the machine's load drifts; each figure is the better of its two)
+ORDER = ("gz", "6dof", "gz_speed_heading", "gz_distinct_reference", "gz_distinct", "gz_distinct",
+         "gz_distinct_reference")
 #: cells of the in-process profile (distinct waves of the gz_distinct grid)
 PROFILE_CELLS = 12
 
@@ -94,10 +101,11 @@ def run() -> dict:
     t0 = time.perf_counter()
     client = sweep.connect(None, WORKERS)
     m["cluster_start_s"] = time.perf_counter() - t0
-    merge = sweep.GZ_TASK_CELLS
+    merge, affinity = sweep.GZ_TASK_CELLS, sweep.GZ_AFFINITY
     try:
         with tempfile.TemporaryDirectory() as tmp:
-            for name, (lam, h, speed, heading, duration, batch) in GRIDS.items():
+            for i, name in enumerate(ORDER):
+                lam, h, speed, heading, duration, batch = GRIDS[name]
                 rung = name.split("_")[0]
                 reference = name.endswith("_reference")
                 grid = sweep.SweepGrid.from_edges(lam, h, speed, heading)
@@ -105,13 +113,17 @@ def run() -> dict:
                 if name.startswith("gz_distinct"):
                     client.run(sweep._clear_caches)   # every wave pays its table (and its damping)
                 sweep.GZ_TASK_CELLS = 1 if reference else merge
+                sweep.GZ_AFFINITY = "table" if reference else affinity
                 try:
-                    res = sweep.run_sweep(ship, grid, spec, Path(tmp) / f"{name}.nc", scheduler=client,
+                    res = sweep.run_sweep(ship, grid, spec, Path(tmp) / f"{name}-{i}.nc", scheduler=client,
                                           progress=False, radiation_models=lambda u: _radiation_model(ship, str(SHIP), u),
                                           cell_function=sweep.run_cells_reference if reference else None)
                 finally:
-                    sweep.GZ_TASK_CELLS = merge
+                    sweep.GZ_TASK_CELLS, sweep.GZ_AFFINITY = merge, affinity
                 ds = res.dataset
+                m.setdefault(f"{name}_runs_per_minute_each", []).append(res.runs_per_minute)
+                if res.runs_per_minute < m.get(f"{name}_runs_per_minute", 0.0):
+                    continue   # the better of the two runs is kept
                 m[f"{name}_cells"] = res.computed
                 m[f"{name}_duration_s"] = duration
                 m[f"{name}_wall_s"] = res.wall_s

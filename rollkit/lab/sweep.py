@@ -31,7 +31,8 @@ On the ``gz`` rung a run costs little beside its GZ-in-waves table, which depend
 height and the wave's trace along the ship but not on the speed: a worker keeps the tables
 (and the roll dampings) it built for later cells, the cells sharing a table go in one task
 (with the cells of alike tables, up to :data:`GZ_TASK_CELLS`, while every worker keeps
-several tasks), and those tasks prefer one worker (a loose restriction). A gz run is
+several tasks), and the tasks of one roll damping (speed and response frequency) prefer one
+worker (a loose restriction). A gz run is
 summarised from its arrays (:meth:`rollkit.dynamics.hull.GZSimulator.run`), not from a
 Dataset: on distinct waves a cell costs its table (~20 ms) and a few ms of integration.
 
@@ -118,6 +119,9 @@ IN_PROCESS_GZ_CELLS = 64
 GZ_TASK_CELLS = 8
 #: gz tables are merged into tasks only while every worker keeps at least this many tasks
 GZ_TASKS_PER_WORKER = 4
+#: what gz tasks preferring one worker share: "damping" (speed and response frequency; the
+#: costlier to rebuild) or "table" (the GZ table; benchmarks/bench_sweep.py's reference)
+GZ_AFFINITY = "damping"
 #: heel of the Floquet overlay's GM(t) [rad] and crest positions per wave length
 FLOQUET_HEEL_RAD = math.radians(1.0)
 FLOQUET_N_CREST = 36
@@ -1066,16 +1070,25 @@ def _distributed(fn, ship, rads, spec, tasks, scheduler, workers, done) -> None:
     try:
         ship_f = client.scatter(ship, broadcast=True)
         rad_f = {u: client.scatter(r, broadcast=True) for u, r in rads.items()}
-        # gz tasks of one GZ table prefer one worker (its table cache), as a loose restriction;
-        # the longest tasks first (batches, then the rest): fewer idle workers at the end
+        # gz tasks of one roll damping (speed and response frequency) prefer one worker, as a loose
+        # restriction, the dampings dealt round the workers: a worker builds each damping it needs
+        # once (Ikeda's 0.1-0.15 s is several GZ tables' worth; a table shared across speeds may be
+        # built twice). The longest tasks first (batches, then the rest): fewer idle workers at the end
         addresses = sorted(client.scheduler_info().get("workers", {}))
+        lpp, g = float(ship.lpp_m), float(ship.g_m_s2)
+
+        def damping_key(c: Cell) -> tuple:
+            if GZ_AFFINITY == "table":   # the earlier choice: one GZ table (height, trace) per worker
+                return (c.wave_height_m, round(c.lambda_over_lpp / max(abs(math.cos(c.heading_rad)), 1e-9), 9))
+            we = abs(c.wave(lpp, g).encounter_frequency(c.speed_m_s)) if c.wave_height_m > 0 else -1.0
+            return (c.speed_m_s, round(we, 9))
+
+        slots = {k: i % len(addresses) for i, k in enumerate(sorted({damping_key(t[0]) for t in tasks}))} \
+            if spec.rung == "gz" and addresses else {}
         for task in sorted(tasks, key=len, reverse=True):
             where = {}
-            if spec.rung == "gz" and addresses:
-                c = task[0]
-                key = f"{c.wave_height_m:.9g}|{c.lambda_over_lpp / max(abs(math.cos(c.heading_rad)), 1e-9):.9g}"
-                pick = int(hashlib.sha1(key.encode()).hexdigest(), 16) % len(addresses)
-                where = {"workers": [addresses[pick]], "allow_other_workers": True}
+            if slots:
+                where = {"workers": [addresses[slots[damping_key(task[0])]]], "allow_other_workers": True}
             fut = client.submit(fn, ship_f, rad_f[task[0].speed_m_s], spec, task, pure=False, **where)
             futures[fut] = task
         for fut in as_completed(list(futures)):
