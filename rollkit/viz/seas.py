@@ -268,7 +268,7 @@ def fig_polar_probability(ds: xr.Dataset, *, level_deg: float | None = None, var
         else:
             sm = _pyplot().cm.ScalarMappable(norm=norm, cmap="magma_r")
             fig.colorbar(sm, ax=ax, label=f"P(roll > {lev[k]:g}°) per hour [-] (log scale)", shrink=0.8, pad=0.1)
-        ax.legend(loc="lower left", bbox_to_anchor=(-0.15, -0.12), fontsize=7)
+        ax.legend(loc="upper left", bbox_to_anchor=(-0.25, 1.12), fontsize=7)
         hs, tp = ds.attrs.get("hs_m"), ds.attrs.get("tp_s")
         ax.set_title(title or (f"Hs {hs:g} m, Tp {tp:g} s" if hs is not None and tp is not None else ""))
     return fig
@@ -285,7 +285,7 @@ def fig_amplitude_pdf(states: Mapping[str, xr.Dataset], *, log: bool = True, lev
         Label (e.g. the damping model) → :func:`~rollkit.lab.sea_state.sea_state` output
         (``amplitude_pdf`` over ``amplitude`` [1/rad], ``roll_std`` over ``realisation``).
     log
-        Logarithmic density axis (the tail is where parametric roll shows).
+        Logarithmic density axis (the large amplitudes are where parametric roll shows).
     levels_deg
         Levels marked by vertical lines [deg].
     title
