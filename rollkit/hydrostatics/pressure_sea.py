@@ -263,7 +263,8 @@ def _compile():
         import numba
     except ImportError:
         return None
-    return numba.njit(cache=True, nogil=True, error_model="numpy")(_sea_py)
+    # fused multiply-adds only (no reordering of the sums), as the lean kernel
+    return numba.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})(_sea_py)
 
 
 _SEA = _compile()
