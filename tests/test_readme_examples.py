@@ -83,13 +83,18 @@ def _check_output(command: str, proc: subprocess.CompletedProcess) -> None:
         assert isinstance(result, dict) and result
         if command.startswith("rollkit decay fit"):
             assert 0.2 < result["omega0"] < 0.35  # the C11's T44 = 22.78 s is 0.276 rad/s
-        if command.startswith("rollkit simulate"):
+        if command.startswith("rollkit simulate") and " --sea " in command:   # an irregular sea: statistics
+            assert result["capsized"] in (True, False)
+            assert 0.0 < result["roll_std_deg"] <= result["max_roll_deg"] < 90.0
+            assert 0.9 * result["sea"]["hs_m"] < result["sea"]["hs_realised_m"] < 1.1 * result["sea"]["hs_m"]
+        elif command.startswith("rollkit simulate"):
             assert result["capsized"] in (True, False)
             assert result["steady_amplitude_deg"] is None or 0.0 <= result["steady_amplitude_deg"] < 90.0
         if command.startswith("rollkit diagnose"):
             assert len(result["baseline"]["runs"]) == 8 and result["cause"]
         return
     expected = {"rollkit --version": r"^rollkit \d+\.\d+\.\d+", "rollkit decay fit": r"omega0 = 0\.2",
+                "rollkit sea-state": r"beyond 25 deg: .* per hour",
                 "rollkit simulate": r"steady amplitude|capsized at t = |not settled|no parametric roll",
                 "rollkit diagnose": r"cause: ", "rollkit hydrostatics": r"GM \d", "rollkit strip": r"A Roll-Roll",
                 "rollkit ikeda": r"B44_hat"}

@@ -162,3 +162,32 @@ def test_polar_rejects_negative_speed_and_empty_grid(ship):
         sea_state_polar(ship, hs_m=6.0, tp_s=12.0, speeds_kn=[-5.0], headings_deg=[0.0], spec=SPEC)
     with pytest.raises(ValueError, match="at least one speed and one heading"):
         sea_state_polar(ship, hs_m=6.0, tp_s=12.0, speeds_kn=[], headings_deg=[0.0], spec=SPEC)
+
+
+def test_compare_rungs_same_realisations_on_gz_and_3dof():
+    """The rungs see the same seeds; both roll (the C11 in a head sea of its parametric band), the
+    bounds hold, and each rung's numbers equal its own sea_state call."""
+    from pathlib import Path
+
+    from rollkit.core.spectra import jonswap
+    from rollkit.hydrodynamics.retardation import RadiationModel
+    from rollkit.lab.sea_state import SeaSpec, compare_rungs, sea_state
+    from rollkit.ship import load_ship
+
+    ship = load_ship(Path(__file__).resolve().parents[1] / "data" / "c11" / "ship.json")
+    rad = RadiationModel.from_ship(ship, 0.0)
+    spec = SeaSpec(duration_s=400.0, components=40, settle_s=100.0, roll_damping="none", roll0_rad=0.1)
+    sp = jonswap(6.0, 12.0)
+    ds = compare_rungs(ship, sp, rungs=("gz", "3dof"), realisations=2, spec=spec, radiation_model=rad)
+    assert list(ds["rung"].values) == ["gz", "3dof"]
+    assert ds["roll_std"].shape == (2, 2) and bool((ds["roll_std"] > 0).all())
+    p, lo, hi = (ds[k].values for k in ("probability_per_hour", "probability_per_hour_lower",
+                                          "probability_per_hour_upper"))
+    assert np.all((0 <= lo) & (lo <= p) & (p <= hi) & (hi <= 1))
+    from dataclasses import replace
+
+    direct = sea_state(ship, sp, realisations=2, spec=replace(spec, rung="3dof"), radiation_model=rad,
+                       scheduler="synchronous", batch=2)
+    np.testing.assert_allclose(ds["roll_std"].sel(rung="3dof").values, direct["roll_std"].values, rtol=1e-12)
+    for v in ds.data_vars:
+        assert ds[v].attrs.get("units") and ds[v].attrs.get("long_name"), v

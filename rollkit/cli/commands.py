@@ -10,8 +10,8 @@ import math
 import sys
 from collections.abc import Sequence
 
-from rollkit.cli.common import (PROGRESS_DELAY_S, _finite, _print_json, _radiation_model, _read_decay, _read_options,
-                                 _refuse_ship_changes, cache_dir, read_roll_damping_file)
+from rollkit.cli.common import (PROGRESS_DELAY_S, _check_out, _finite, _print_json, _radiation_model, _read_decay,
+                                 _read_options, _refuse_ship_changes, cache_dir, read_roll_damping_file)
 
 __all__ = ["build_parser", "cache_dir", "main", "read_roll_damping_file"]
 
@@ -392,33 +392,6 @@ def _check_upright_gm(ship, path: str) -> None:
         raise ValueError(f"{path}: upright GM = {gm:.3f} m <= 0 (allow_negative_gm): the hull rungs (simulate --ship, "
                          "sweep) need GM > 0, they model no loll-angle equilibrium; hydrostatics, strip and ikeda take "
                          "such a ship (--allow-negative-gm)")
-
-
-def _check_out(out: str | None, flag: str = "--out") -> None:
-    """An output path that can be written: refused before the work, naming the flag."""
-    import os
-    from pathlib import Path
-
-    if not out:
-        return
-    p = Path(out)
-    if p.is_dir():
-        raise ValueError(f"{flag} {out}: is a directory (expected a file name)")
-    folder = p.parent if str(p.parent) else Path(".")
-    probe = folder
-    while not probe.exists() and probe != probe.parent:
-        probe = probe.parent
-    if probe.exists() and not probe.is_dir():
-        raise ValueError(f"{flag} {out}: cannot be written, {probe} is a file, not a folder")
-    import tempfile
-
-    try:   # the writers put a temporary file beside the output and rename it: try exactly that
-        fd, tmp = tempfile.mkstemp(dir=probe, prefix=".rollkit-write-test-", suffix=".tmp")
-        os.close(fd)
-        os.unlink(tmp)
-    except OSError as exc:
-        raise ValueError(f"{flag} {out}: cannot be written, the folder {probe} does not take new files "
-                         f"({exc.strerror or exc})") from None
 
 
 def _check_ship_flags(args: argparse.Namespace, ship) -> None:

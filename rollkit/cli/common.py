@@ -155,3 +155,30 @@ def _refuse_ship_changes(ship, path: str, command: str) -> None:
     if what:
         raise ValueError(f"{path}: {' and '.join(what)} are honoured by rollkit simulate --ship only; {command} "
                          "does not take them yet (remove them, or simulate the runs one by one)")
+
+
+def _check_out(out: str | None, flag: str = "--out") -> None:
+    """An output path that can be written: refused before the work, naming the flag."""
+    import os
+    from pathlib import Path
+
+    if not out:
+        return
+    p = Path(out)
+    if p.is_dir():
+        raise ValueError(f"{flag} {out}: is a directory (expected a file name)")
+    folder = p.parent if str(p.parent) else Path(".")
+    probe = folder
+    while not probe.exists() and probe != probe.parent:
+        probe = probe.parent
+    if probe.exists() and not probe.is_dir():
+        raise ValueError(f"{flag} {out}: cannot be written, {probe} is a file, not a folder")
+    import tempfile
+
+    try:   # the writers put a temporary file beside the output and rename it: try exactly that
+        fd, tmp = tempfile.mkstemp(dir=probe, prefix=".rollkit-write-test-", suffix=".tmp")
+        os.close(fd)
+        os.unlink(tmp)
+    except OSError as exc:
+        raise ValueError(f"{flag} {out}: cannot be written, the folder {probe} does not take new files "
+                         f"({exc.strerror or exc})") from None

@@ -11,7 +11,7 @@ import math
 import time
 from pathlib import Path
 
-from rollkit.cli.common import _finite, _print_json, _radiation_model
+from rollkit.cli.common import _check_out, _finite, _print_json, _radiation_model
 
 __all__ = ["add_sea_arguments", "add_sea_state_parser", "simulate_sea_command", "sea_state_command"]
 
@@ -162,8 +162,7 @@ def simulate_sea_command(args: argparse.Namespace) -> int:
     if args.out:
         if Path(args.out).suffix.lower() not in (".csv", ".nc"):
             raise ValueError(f"--out {args.out}: expected a .csv or .nc file name")
-        if not Path(args.out).resolve().parent.is_dir():
-            raise ValueError(f"--out {args.out}: the folder {Path(args.out).resolve().parent} does not exist")
+        _check_out(args.out)
     kind, coefficients = _coefficients(args)
 
     import numpy as np
@@ -284,8 +283,7 @@ def sea_state_command(args: argparse.Namespace) -> int:
     if args.out:
         if Path(args.out).suffix.lower() != ".nc":
             raise ValueError(f"--out {args.out}: expected a .nc file name")
-        if not Path(args.out).resolve().parent.is_dir():
-            raise ValueError(f"--out {args.out}: the folder {Path(args.out).resolve().parent} does not exist")
+        _check_out(args.out)
     if args.scheduler not in (None, "local", "synchronous") and not str(args.scheduler).startswith("tcp://"):
         raise ValueError(f"--scheduler {args.scheduler}: expected local, synchronous or tcp://HOST:PORT")
     kind, coefficients = _coefficients(args)

@@ -322,7 +322,8 @@ class ExponentialBasis:
     energy_error: float
 
 
-def exponential_basis(sea: IrregularSea, depth_m: float, n_basis: int = 4, points: int = 400) -> ExponentialBasis:
+def exponential_basis(sea: IrregularSea, depth_m: float, n_basis: int = 4, points: int = 400,
+                      kappa_rad_m: np.ndarray | None = None) -> ExponentialBasis:
     """Fit ``e^{k_i η}`` by ``Σ_j W_ij e^{κ_j η}`` on ``-depth_m ≤ η ≤ 0`` (module docstring).
 
     The constrained least squares (``Σ_j W_ij = 1``) is solved through its KKT system on
@@ -339,19 +340,26 @@ def exponential_basis(sea: IrregularSea, depth_m: float, n_basis: int = 4, point
         Number J of basis exponentials (1–8; 1 is the single wave number of the energy's median).
     points
         Depths of the least-squares fit.
+    kappa_rad_m
+        The basis wave numbers, given (e.g. another realisation's of the same spectrum: a batch
+        shares one basis); ``n_basis`` is then their number.
     """
     d = float(depth_m)
     if not (math.isfinite(d) and d > 0):
         raise ValueError(f"depth_m must be > 0 [m], got {depth_m!r}")
-    j = int(n_basis)
+    j = int(n_basis) if kappa_rad_m is None else int(np.size(kappa_rad_m))
     if not 1 <= j <= 8:
-        raise ValueError(f"n_basis must be between 1 and 8, got {n_basis!r}")
+        raise ValueError(f"n_basis must be between 1 and 8, got {j!r}")
     k = sea.k_rad_m
     a2 = sea.amplitude_m**2
     order = np.argsort(k)
     cum = np.cumsum(a2[order])
     cum = cum / cum[-1] if cum[-1] > 0 else np.linspace(0.0, 1.0, k.size)
-    if j == 1:
+    if kappa_rad_m is not None:
+        kappa = np.asarray(kappa_rad_m, float).reshape(-1)
+        if not (np.all(np.isfinite(kappa)) and np.all(kappa > 0) and np.all(np.diff(kappa) > 0)):
+            raise ValueError("kappa_rad_m must be positive, finite and increasing")
+    elif j == 1:
         kappa = np.array([np.interp(0.5, cum, k[order])])
     else:
         kappa = np.geomspace(np.interp(0.02, cum, k[order]), np.interp(0.98, cum, k[order]), j)

@@ -149,13 +149,11 @@ class _SeaStations:
         depth = float(ship.draft_m) + 0.5 * float(ship.lpp_m) * abs(math.sin(0.05)) + 1.5 * hs + 2.0
         self.n = max(s.n_components for s in seas)
         nb, ns = len(seas), sim.dx_st.size
-        self.basis = [exponential_basis(s, depth, n_basis) for s in seas]
-        # one basis per batch: the kernel takes one set of kappa; use the first sea's when all share
-        # the spectrum (the usual case: realisations), else refuse
-        kap = self.basis[0].kappa_rad_m
-        for b in self.basis[1:]:
-            if b.kappa_rad_m.shape != kap.shape or not np.allclose(b.kappa_rad_m, kap, rtol=1e-12, atol=0):
-                raise ValueError("the seas of one batch must share their spectrum (one exponential basis per batch)")
+        # one set of basis wave numbers per batch (the kernel takes one): the first sea's; every
+        # sea's weights fitted on it (realisations of one spectrum have nearly the same energy)
+        first = exponential_basis(seas[0], depth, n_basis)
+        kap = first.kappa_rad_m
+        self.basis = [first] + [exponential_basis(s, depth, kappa_rad_m=kap) for s in seas[1:]]
         self.kappa = np.ascontiguousarray(kap)
         self.j = kap.size
         self.seas = seas

@@ -7,7 +7,8 @@
 roll beyond 25°, 30°, 40° with its confidence interval, the PDF of the roll amplitude, the
 largest roll of each realisation. :func:`sea_state_map` repeats it over a grid of Hs × Tp and
 :func:`sea_state_polar` over speed × heading for one sea state, the same seeds in every cell
-(common random numbers), sharing the radiation model of each speed.
+(common random numbers), sharing the radiation model of each speed; :func:`compare_rungs` runs
+the same realisations on several rungs (Grim's effective wave against the 6dof rung).
 """
 
 from __future__ import annotations
@@ -26,7 +27,7 @@ from rollkit.core.units import KNOT_M_S
 from rollkit.hydrodynamics.retardation import RadiationModel
 from rollkit.ship import Ship
 
-__all__ = ["SeaSpec", "sea_state", "sea_state_map", "sea_state_polar", "spectrum_for"]
+__all__ = ["SeaSpec", "compare_rungs", "sea_state", "sea_state_map", "sea_state_polar", "spectrum_for"]
 
 #: spectrum names of :func:`spectrum_for` (anything else is read as a file)
 SPECTRA = ("jonswap", "pierson-moskowitz", "pm", "ittc")
@@ -282,3 +283,28 @@ def sea_state_polar(ship: Ship, *, hs_m: float, tp_s: float, speeds_kn: Sequence
                      duration_s=float(spec.duration_s),
                      data="synthetic: simulated realisations of model seas on the reconstructed hull")
     return res
+
+
+def compare_rungs(ship: Ship, spectrum: Spectrum, *, rungs: Sequence[str] = ("gz", "6dof"), realisations: int = 3,
+                  seed: int = 1, spec: SeaSpec = SeaSpec(), levels_deg: Sequence[float] = DEFAULT_LEVELS_DEG,
+                  radiation_model: RadiationModel | None = None) -> xr.Dataset:
+    """The same realisations on several rungs: Grim's effective wave (gz) against the sea at the stations.
+
+    Every rung runs :func:`sea_state` with the same seeds and ``spec`` (its rung replaced), in this
+    process. Returns ``roll_std``, ``largest_roll`` over ``(rung, realisation)`` and
+    ``probability_per_hour`` (with its limits) and ``fraction_exceeding`` over ``(rung, level)``.
+    """
+    rad = radiation_model if radiation_model is not None else RadiationModel.from_ship(ship, spec.speed_m_s)
+    parts = [sea_state(ship, spectrum, realisations=realisations, seed=seed, spec=replace(spec, rung=r),
+                       levels_deg=levels_deg, radiation_model=rad, scheduler="synchronous", batch=realisations)
+             for r in rungs]
+    keys = ("roll_std", "largest_roll", "probability_per_hour", "probability_per_hour_lower",
+            "probability_per_hour_upper", "fraction_exceeding")
+    out = xr.concat([p[list(keys)] for p in parts], dim="rung", combine_attrs="drop_conflicts")
+    out = out.assign_coords(rung=list(rungs))
+    out["rung"].attrs.update(units="1", long_name="rung of the model ladder")
+    for k in keys:
+        out[k].attrs.update(parts[0][k].attrs)
+    out.attrs.update(ship=ship.name, spectrum=spectrum.name, realisations=int(realisations), seed=int(seed),
+                     data="synthetic: the same seeded realisations on each rung, reconstructed hull")
+    return out
