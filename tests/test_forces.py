@@ -145,3 +145,26 @@ def test_one_component_sea_is_the_regular_wave_on_the_6dof_rung(c11, rad):
     np.testing.assert_allclose(b["wave"].values, a["wave"].values, atol=1e-9)
     # a sea's wave_height is its significant height 4 sqrt(sum a^2 / 2): 2 sqrt(2) a for one component
     assert float(b["wave_height"][0]) == pytest.approx(2.0 * math.sqrt(2.0) * 3.0, rel=1e-12)
+
+
+def test_course_keeping_holds_the_course_the_bare_hull_loses_at_speed(c11):
+    """At 10 kn the bare 6dof hull is directionally unstable (yaw grows without bound, the run
+    warns); the CourseKeeping autopilot (linear only: the compiled loop takes it) holds it."""
+    from rollkit.core.units import KNOT_M_S
+    from rollkit import RollkitWarning
+
+    rad10 = RadiationModel.from_ship(c11, 10 * KNOT_M_S)
+    bare = HullSimulator(c11, "6dof", speed_m_s=10 * KNOT_M_S, radiation_model=rad10)
+    with pytest.warns(RollkitWarning, match="lost its course"):
+        ds = bare.simulate(None, duration_s=300.0, analyse=False)
+    assert ds.attrs["course_lost_runs"] == 1
+    held = HullSimulator(c11, "6dof", speed_m_s=10 * KNOT_M_S, radiation_model=rad10,
+                         forces=fm.standard_forces() + [fm.CourseKeeping()])
+    ds = held.simulate(RegularWave(6.0, 262.0, heading_rad=math.pi), duration_s=300.0, analyse=False)
+    assert float(np.abs(ds["yaw"]).max()) < math.radians(1.0)
+    assert ds.attrs["course_lost_runs"] == 0
+    from rollkit.dynamics.hull import _forces_are_standard
+
+    assert _forces_are_standard(held.forces)            # the compiled loop runs it
+    with pytest.raises(ValueError, match="period_s"):
+        fm.CourseKeeping(period_s=0.0)

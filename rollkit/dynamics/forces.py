@@ -35,7 +35,7 @@ import numpy as np
 
 from rollkit.damping.roll import RollDampingBatch
 
-__all__ = ["ConstantForce", "Diffraction", "ForceModel", "HydrostaticFroudeKrylov", "Radiation", "RollDamping",
+__all__ = ["ConstantForce", "CourseKeeping", "Diffraction", "ForceModel", "HydrostaticFroudeKrylov", "Radiation", "RollDamping",
            "RunSetup", "StationKeeping", "standard_forces"]
 
 
@@ -81,6 +81,8 @@ class ForceModel:
     name = "force"
     #: added after the linear terms (the memory force, as before the force models: same rounding)
     after_linear = False
+    #: only :meth:`linear` (no :meth:`force`): the compiled loop can take it, folded into its matrices
+    linear_only = False
 
     def added_mass(self, run: RunSetup) -> np.ndarray | None:
         """Constant added mass (6, 6) [kg, kg m, kg m²], or None."""
@@ -353,6 +355,49 @@ class StationKeeping(ForceModel):
     def linear(self, run):
         a = next((m.added_mass(run) for m in run.forces if isinstance(m, Radiation)), None)
         return run.sim.station_keeping(a if a is not None else np.zeros((6, 6)))
+
+
+class CourseKeeping(ForceModel):
+    """An autopilot on yaw: ``M_z = -(I_zz + A66) (ω_a² ψ + 2 ζ_a ω_a ψ')``, ``ω_a = 2π / period_s``.
+
+    The standard list's :class:`StationKeeping` springs (200 s) stand in for a controller that
+    only stops drift; at speed the hull without a rudder is directionally unstable (the Munk
+    moment of the speed terms): the C11's 6dof rung at 10 kn loses its course in a few minutes
+    even in calm water (yaw e-folding in about 25 s; :meth:`HullSimulator.simulate` warns when
+    ``|ψ|`` passes :data:`rollkit.dynamics.hull.COURSE_LOST_DEG`). This model is the rudder and
+    autopilot that hold it: a yaw spring and damper (linear only, so the compiled loop takes it).
+
+    Parameters
+    ----------
+    period_s : float
+        Natural period of the yaw autopilot [s] (default 30 s, below the roll period's influence
+        on the course).
+    damping_ratio : float
+        Fraction of the critical damping (default 0.7).
+    """
+
+    name = "course_keeping"
+    linear_only = True
+
+    def __init__(self, period_s: float = 30.0, damping_ratio: float = 0.7) -> None:
+        if not (math.isfinite(period_s) and period_s > 0 and math.isfinite(damping_ratio) and damping_ratio >= 0):
+            raise ValueError(f"CourseKeeping needs period_s > 0 and damping_ratio >= 0, got {period_s!r}, "
+                             f"{damping_ratio!r}")
+        self.period_s = float(period_s)
+        self.damping_ratio = float(damping_ratio)
+
+    def linear(self, run):
+        a = next((m.added_mass(run) for m in run.forces if isinstance(m, Radiation)), None)
+        izz = float(run.sim.M_rb[5, 5]) + (float(a[5, 5]) if a is not None else 0.0)
+        w = 2.0 * math.pi / self.period_s
+        b = np.zeros((6, 6))
+        c = np.zeros((6, 6))
+        c[5, 5] = izz * w * w
+        b[5, 5] = 2.0 * self.damping_ratio * izz * w
+        return b, c
+
+    def __repr__(self) -> str:
+        return f"CourseKeeping(period_s={self.period_s:g}, damping_ratio={self.damping_ratio:g})"
 
 
 class ConstantForce(ForceModel):

@@ -91,6 +91,8 @@ STATION_DAMPING_RATIO = 0.05
 #: default steps per encounter period and per natural roll period (the finer wins), and the cap [s]
 STEPS_PER_PERIOD = 60
 MAX_DT_S = 0.25
+#: yaw beyond which a run has lost its course [deg] (:meth:`HullSimulator.simulate` warns; first-order yaw kinematics)
+COURSE_LOST_DEG = 30.0
 #: encounter frequencies of the strip-theory grid an irregular sea's diffraction is interpolated from
 SEA_DIFFRACTION_POINTS = 48
 #: heading bins of an irregular sea's diffraction [rad] (5 deg; one bin for a long-crested sea)
@@ -659,6 +661,14 @@ class HullSimulator:
                 traj[k + 1:] = traj[k]
                 break
         time = np.arange(n_out) * dt * stride
+        lost = np.abs(traj[:, :, 5]).max(axis=0) > math.radians(COURSE_LOST_DEG)
+        if lost.any():
+            warnings.warn(f"{self.rung} rung at {self.speed:g} m/s: the yaw of run(s) "
+                          f"{', '.join(str(int(i)) for i in np.flatnonzero(lost))} passed {COURSE_LOST_DEG:g} deg (largest "
+                          f"{math.degrees(float(np.abs(traj[:, lost, 5]).max())):.3g} deg): the ship lost its course (the "
+                          "hull without a rudder is directionally unstable at speed; the station-keeping springs cannot "
+                          "hold it) and its motions are not to be trusted; add rollkit.dynamics.forces.CourseKeeping() "
+                          "to the simulator's forces (irregular-sea runs under way have it)", RollkitWarning, stacklevel=2)
         wave_at_g = np.zeros((nb, n_out))
         for i, w in enumerate(run_waves):
             if isinstance(w, IrregularSea):
@@ -676,7 +686,7 @@ class HullSimulator:
                                      "natural_roll_period_s": 2 * math.pi / wn,
                                      "damping": ";".join(sorted({d.label for d in dampers})),
                                      "integrator": "classical RK4, fixed step; memory extrapolated over a step",
-                                     "ramp_s": self.ramp_s,
+                                     "ramp_s": self.ramp_s, "course_lost_runs": int(lost.sum()),
                                      "forces": ", ".join(getattr(m, "name", type(m).__name__) for m in models)},
                               per_run={"wave_height": [_wave_height(w) for w in run_waves],
                                        "wave_length": [w.length_m if w is not None and not isinstance(w, IrregularSea)
@@ -1155,5 +1165,8 @@ def _forces_are_standard(models) -> bool:
     """Whether a force list is :func:`rollkit.dynamics.forces.standard_forces` (the compiled loop's pieces)."""
     from rollkit.dynamics import forces as _f
 
-    kinds = [type(m) for m in models]
-    return kinds == [_f.HydrostaticFroudeKrylov, _f.Diffraction, _f.RollDamping, _f.Radiation, _f.StationKeeping]
+    kinds = [type(m) for m in models if not getattr(m, "linear_only", False) or type(m) is _f.StationKeeping]
+    rest = [m for m in models if type(m) is not _f.StationKeeping and getattr(m, "linear_only", False)]
+    # linear-only extras (CourseKeeping) are folded into the compiled loop's matrices
+    return (kinds == [_f.HydrostaticFroudeKrylov, _f.Diffraction, _f.RollDamping, _f.Radiation, _f.StationKeeping]
+            and all(type(m).force is _f.ForceModel.force for m in rest))

@@ -5,7 +5,9 @@ Rungs: ``gz`` through Grim's effective wave (:class:`rollkit.dynamics.grim.GrimS
 ``3dof`` and ``6dof`` with the sea itself at the stations
 (:class:`rollkit.dynamics.hull.HullSimulator` and its force models: the irregular-sea pressure
 kernel of :mod:`rollkit.hydrostatics.pressure_sea`, per-component diffraction; the Python step
-loop, some 50x slower than Grim's wave).
+loop, some 50x slower than Grim's wave). Under way the hull rungs add
+:class:`rollkit.dynamics.forces.CourseKeeping` (a yaw autopilot, 30 s): without it the C11's 6dof
+rung loses its course at 10 kn within minutes (directional instability of the bare hull).
 """
 
 from __future__ import annotations
@@ -134,8 +136,12 @@ def _hull_sea(ship, seas, rung, roll_damping, coefficients, speed, duration_s, d
     if changes:
         raise ValueError(f"{ship.source or ship.name}: model_changes ({', '.join(sorted(changes))}) change the gz "
                          f"rung's restoring in waves and have no hull meaning; the {rung} rung cannot take them")
+    from rollkit.dynamics import forces as fm
+
+    # under way the bare hull loses its course (directional instability): an autopilot holds it
+    models = fm.standard_forces(radiation) + ([fm.CourseKeeping()] if speed > 0 else [])
     sim = HullSimulator(ship, rung, speed_m_s=speed, radiation=radiation, smith=smith, radiation_model=rad,
-                        capsize_angle_rad=capsize_angle_rad, heel_arm_m=tcg)
+                        capsize_angle_rad=capsize_angle_rad, heel_arm_m=tcg, forces=models)
     omega = sim.natural_frequencies()["roll"]
     damping = roll_damping_for(roll_damping, ship, rad, omega=omega, speed_m_s=speed, coefficients=coefficients,
                                simulator=sim, decay_radiation=decay_radiation)
