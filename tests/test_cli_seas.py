@@ -161,3 +161,27 @@ def test_simulate_sea_on_the_hull_rungs(cache, capsys, rung, tmp_path):
     assert r["heave_std_m"] > 0 and r["pitch_std_deg"] > 0
     header = [ln for ln in out.read_text().splitlines() if not ln.startswith("#")][0].split(",")
     assert {"time_s", "heave_m", "roll_deg", "pitch_deg", "wave_m"} <= set(header)
+
+
+def test_course_keeping_flag(cache, capsys, tmp_path):
+    """--course-keeping holds the 6dof course under way (the bare hull warns that it lost it); refused on gz
+    and on the Mathieu rung."""
+    from rollkit.core.units import KNOT_M_S
+    from rollkit.ship import load_ship
+
+    cli._radiation_model(load_ship(SHIP), SHIP, 10 * KNOT_M_S)
+    common = ["simulate", "--ship", SHIP, "--rung", "6dof", "--speed-kn", "10", "--duration-s", "300"]
+    assert _main(common + ["--json"]) == 0
+    out, err = capsys.readouterr()
+    assert "lost its course" in err
+    out_csv = tmp_path / "held.csv"
+    assert _main(common + ["--course-keeping", "--out", str(out_csv), "--json"]) == 0
+    out, err = capsys.readouterr()
+    assert "lost its course" not in err
+    rows = [ln for ln in out_csv.read_text().splitlines() if not ln.startswith("#")]
+    yaw = [abs(float(r.split(",")[6])) for r in rows[1:]]
+    assert max(yaw) < 1.0
+    for argv, match in ((["simulate", "--ship", SHIP, "--rung", "gz", "--course-keeping"], "gz rung has no yaw"),
+                        (["simulate", "--model", "m.json", "--course-keeping"], "--course-keeping belongs")):
+        assert _main(argv) != 0
+        assert match in capsys.readouterr()[1]

@@ -317,6 +317,8 @@ def _simulate_dispatch(args: argparse.Namespace) -> int:
     if args.sea is not None or sea_flags:
         raise ValueError(f"{'--sea' if args.sea is not None else sea_flags[0]}: irregular seas run on the hull "
                          "rungs (--ship SHIP.json), not on the Mathieu rung (--model)")
+    if getattr(args, "course_keeping", False):
+        raise ValueError("--course-keeping belongs to the hull rungs (--ship SHIP.json --rung 3dof|6dof), not to --model")
     wrong = [_flag(d) for d in _SHIP_ONLY if getattr(args, d) is not None]
     if wrong:
         raise ValueError(f"{wrong[0]} belongs to the hull rungs (--ship SHIP.json), not to --model")
@@ -592,6 +594,9 @@ def _simulate_ship(args: argparse.Namespace) -> int:
             if getattr(args, dest) is not None:
                 raise ValueError(f"{_flag(dest)}: the gz rung integrates roll only (heave and pitch follow the "
                                  "wave quasi-statically); use --rung 3dof or 6dof for an initial heave or pitch")
+        if getattr(args, "course_keeping", False):
+            raise ValueError("--course-keeping: the gz rung has no yaw (it integrates roll only); the autopilot is "
+                             "for --rung 3dof or 6dof under way")
     kind, coefficients = _damping_choice(args)
     if args.out and Path(args.out).suffix.lower() not in (".csv", ".nc"):
         raise ValueError(f"--out {args.out}: expected a .csv or .nc file name")
@@ -639,7 +644,8 @@ def _simulate_ship(args: argparse.Namespace) -> int:
                                wave=wave, speed_m_s=speed, duration_s=args.duration_s, dt_s=args.dt_s,
                                roll0_rad=math.radians(args.roll0_deg), heave0_m=args.heave0_m or 0.0,
                                pitch0_rad=math.radians(args.pitch0_deg or 0.0), radiation_model=rad, progress=bar,
-                               decay_radiation=args.decay_radiation or "rung")
+                               decay_radiation=args.decay_radiation or "rung",
+                               course_keeping=bool(getattr(args, "course_keeping", False)))
     except (StepTooLarge, NumericalBlowUp) as exc:
         raise ValueError(_step_flag_message(exc)) from None
     finally:
@@ -1149,6 +1155,9 @@ def build_parser() -> argparse.ArgumentParser:
                      help="initial roll [deg] (default 2 with --ship, 0.5 with --model)")
     sim.add_argument("--heave0-m", type=float, default=None, help="initial heave [m] (--ship, default 0)")
     sim.add_argument("--pitch0-deg", type=float, default=None, help="initial pitch [deg] (--ship, default 0)")
+    sim.add_argument("--course-keeping", action="store_true",
+                     help="3dof/6dof: add a yaw autopilot (rollkit.dynamics.forces.CourseKeeping); under way the bare "
+                          "hull loses its course (the C11 at 10 kn within minutes; the run warns)")
     sim.add_argument("--out", default=None, help="write the time series (CSV, or netCDF for .nc)")
     sim.add_argument("--quiet", action="store_true",
                      help="no progress bar (it shows on a terminal for runs longer than a few seconds)")

@@ -153,6 +153,9 @@ def simulate_sea_command(args: argparse.Namespace) -> int:
         if getattr(args, dest, None) is not None:
             raise ValueError(f"{flag}: irregular-sea runs start from the calm equilibrium with an initial roll only")
     _common_checks(args)
+    if args.rung == "gz" and getattr(args, "course_keeping", False):
+        raise ValueError("--course-keeping: the gz rung has no yaw; irregular-sea runs on 3dof/6dof under way include "
+                         "the autopilot anyway")
     if args.rung == "gz" and getattr(args, "radiation", None) not in (None, "constant"):
         raise ValueError("--radiation memory: the gz rung takes A44 and B44 at the natural roll frequency (constant); "
                          "use --rung 3dof or 6dof for the memory form")

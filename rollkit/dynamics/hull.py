@@ -668,7 +668,8 @@ class HullSimulator:
                           f"{math.degrees(float(np.abs(traj[:, lost, 5]).max())):.3g} deg): the ship lost its course (the "
                           "hull without a rudder is directionally unstable at speed; the station-keeping springs cannot "
                           "hold it) and its motions are not to be trusted; add rollkit.dynamics.forces.CourseKeeping() "
-                          "to the simulator's forces (irregular-sea runs under way have it)", RollkitWarning, stacklevel=2)
+                          "to the simulator's forces (simulate --course-keeping; irregular-sea runs under way have it)",
+                          RollkitWarning, stacklevel=2)
         wave_at_g = np.zeros((nb, n_out))
         for i, w in enumerate(run_waves):
             if isinstance(w, IrregularSea):

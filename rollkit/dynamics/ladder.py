@@ -213,11 +213,14 @@ def simulate_ship(ship: Ship, *, rung: str = "6dof", radiation: str = "memory", 
                   duration_s: float = 1500.0, dt_s: float | None = None, roll0_rad: float = math.radians(2.0),
                   heave0_m: float = 0.0, pitch0_rad: float = 0.0, stretching: str = "wheeler", smith: bool = True,
                   radiation_model: RadiationModel | None = None, capsize_angle_rad: float | None = None,
-                  progress: Callable[[int, int], None] | None = None, decay_radiation: str = "rung") -> xr.Dataset:
+                  progress: Callable[[int, int], None] | None = None, decay_radiation: str = "rung",
+                  course_keeping: bool = False) -> xr.Dataset:
     """Simulate one run of the ship on a hull rung (see the module docstring).
 
     ``decay_radiation`` chooses how decay (and coefficient-file) damping is split from what
-    the rung already gives (:func:`decay_roll_damping`).
+    the rung already gives (:func:`decay_roll_damping`). ``course_keeping`` adds
+    :class:`rollkit.dynamics.forces.CourseKeeping` (a yaw autopilot) on the 3dof/6dof rungs: under
+    way the bare hull is directionally unstable (the C11 at 10 kn loses its course in minutes).
 
     The ship's transverse offset of G (``ship.tcg_m``) is the simulator's heeling arm on every
     rung; its ``model_changes`` (the restoring in waves changed, no hull meaning) are the gz
@@ -245,8 +248,11 @@ def simulate_ship(ship: Ship, *, rung: str = "6dof", radiation: str = "memory", 
         sim = GZSimulator(ship, speed_m_s=speed_m_s, radiation_model=rad, smith=smith,
                           capsize_angle_rad=capsize_angle_rad, restoring=restoring)
     else:
+        from rollkit.dynamics import forces as fm
+
+        models = fm.standard_forces(radiation) + ([fm.CourseKeeping()] if course_keeping else [])
         sim = HullSimulator(ship, rung, speed_m_s=speed_m_s, radiation=radiation, stretching=stretching, smith=smith,
-                            radiation_model=rad, capsize_angle_rad=capsize_angle_rad, heel_arm_m=tcg)
+                            radiation_model=rad, capsize_angle_rad=capsize_angle_rad, heel_arm_m=tcg, forces=models)
     damping = roll_damping_for(roll_damping, ship, rad, omega=omega, speed_m_s=speed_m_s, coefficients=coefficients,
                                simulator=sim, decay_radiation=decay_radiation)
     sim.roll_damping = damping
