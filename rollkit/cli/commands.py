@@ -1156,8 +1156,8 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--heave0-m", type=float, default=None, help="initial heave [m] (--ship, default 0)")
     sim.add_argument("--pitch0-deg", type=float, default=None, help="initial pitch [deg] (--ship, default 0)")
     sim.add_argument("--course-keeping", action="store_true",
-                     help="3dof/6dof: add a yaw autopilot (rollkit.dynamics.forces.CourseKeeping); under way the bare "
-                          "hull loses its course (the C11 at 10 kn within minutes; the run warns)")
+                     help="6dof: add a yaw autopilot (rollkit.dynamics.forces.CourseKeeping); under way the bare "
+                          "hull loses its course (the C11 at 10 kn within minutes; the run warns; 3dof has no yaw)")
     sim.add_argument("--out", default=None, help="write the time series (CSV, or netCDF for .nc)")
     sim.add_argument("--quiet", action="store_true",
                      help="no progress bar (it shows on a terminal for runs longer than a few seconds)")
