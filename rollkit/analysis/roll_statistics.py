@@ -59,30 +59,9 @@ def roll_amplitudes(roll_rad: np.ndarray, centre_rad: float | None = None) -> np
     return np.maximum.reduceat(absd[cross[0]:cross[-1]], cross[:-1] - cross[0])
 
 
-def roll_statistics(time_s: np.ndarray, roll_rad: np.ndarray, *, capsized: bool = False,
-                    capsize_time_s: float | None = None, capsize_angle_rad: float = math.radians(60.0),
-                    levels_deg: Sequence[float] = DEFAULT_LEVELS_DEG, settle_s: float = 0.0) -> dict:
-    """Statistics of one irregular-sea roll record.
-
-    Parameters
-    ----------
-    time_s, roll_rad
-        The record (a capsized run's roll is frozen after ``capsize_time_s``).
-    capsized, capsize_time_s, capsize_angle_rad
-        Whether it capsized, when, and at what angle (a capsize counts as an exceedance of
-        every level below that angle).
-    levels_deg
-        Exceedance levels [deg].
-    settle_s
-        Initial part left out (the start-up transient) [s].
-
-    Returns
-    -------
-    dict
-        ``std_rad``, ``mean_rad``, ``max_rad`` (largest ``|φ - φ̄|``), ``exposure_s``,
-        ``n_amplitudes``, and per level (lists in the order of ``levels_deg``) ``events``
-        (episodes beyond the level, a capsize included) and ``half_cycles`` (half cycles beyond it).
-    """
+def _statistics(time_s, roll_rad, capsized, capsize_time_s, capsize_angle_rad, levels_deg, settle_s
+                ) -> tuple[dict, np.ndarray]:
+    """:func:`roll_statistics` and the record's amplitudes (:func:`roll_amplitudes` about its mean)."""
     t = np.asarray(time_s, float)
     phi = np.asarray(roll_rad, float)
     if t.shape != phi.shape or t.ndim != 1 or t.size < 3:
@@ -107,10 +86,37 @@ def roll_statistics(time_s: np.ndarray, roll_rad: np.ndarray, *, capsized: bool 
     largest = float(np.max(np.abs(ph - mean)))
     if capsized:
         largest = max(largest, float(capsize_angle_rad))
-    return {"std_rad": float(np.std(ph)), "mean_rad": mean, "max_rad": largest,
-            "exposure_s": float(t[keep][-1] - t[keep][0]), "n_amplitudes": int(amps.size),
-            "levels_deg": [float(x) for x in levels_deg], "events": events, "half_cycles": half_cycles,
-            "capsized": bool(capsized)}
+    return ({"std_rad": float(np.std(ph)), "mean_rad": mean, "max_rad": largest,
+             "exposure_s": float(t[keep][-1] - t[keep][0]), "n_amplitudes": int(amps.size),
+             "levels_deg": [float(x) for x in levels_deg], "events": events, "half_cycles": half_cycles,
+             "capsized": bool(capsized)}, amps)
+
+
+def roll_statistics(time_s: np.ndarray, roll_rad: np.ndarray, *, capsized: bool = False,
+                    capsize_time_s: float | None = None, capsize_angle_rad: float = math.radians(60.0),
+                    levels_deg: Sequence[float] = DEFAULT_LEVELS_DEG, settle_s: float = 0.0) -> dict:
+    """Statistics of one irregular-sea roll record.
+
+    Parameters
+    ----------
+    time_s, roll_rad
+        The record (a capsized run's roll is frozen after ``capsize_time_s``).
+    capsized, capsize_time_s, capsize_angle_rad
+        Whether it capsized, when, and at what angle (a capsize counts as an exceedance of
+        every level below that angle).
+    levels_deg
+        Exceedance levels [deg].
+    settle_s
+        Initial part left out (the start-up transient) [s].
+
+    Returns
+    -------
+    dict
+        ``std_rad``, ``mean_rad``, ``max_rad`` (largest ``|φ - φ̄|``), ``exposure_s``,
+        ``n_amplitudes``, and per level (lists in the order of ``levels_deg``) ``events``
+        (episodes beyond the level, a capsize included) and ``half_cycles`` (half cycles beyond it).
+    """
+    return _statistics(time_s, roll_rad, capsized, capsize_time_s, capsize_angle_rad, levels_deg, settle_s)[0]
 
 
 def _garwood(n: int, exposure_s: float, confidence: float) -> tuple[float, float]:
@@ -179,15 +185,10 @@ def sea_state_statistics(records: Sequence[tuple], *, capsize_angle_rad: float =
         ``amplitude_pdf`` over ``amplitude`` (the pooled peaks' histogram density [1/rad]);
         ``largest_roll`` and ``roll_std`` over ``realisation``; attributes ``exposure_h``.
     """
-    stats = [roll_statistics(t, r, capsized=bool(c), capsize_time_s=ct, capsize_angle_rad=capsize_angle_rad,
-                             levels_deg=levels_deg, settle_s=settle_s) for t, r, c, ct in records]
+    both = [_statistics(t, r, bool(c), ct, capsize_angle_rad, levels_deg, settle_s) for t, r, c, ct in records]
+    stats = [b[0] for b in both]
+    peaks = [b[1] for b in both]
     rates = exceedance_rates(stats, confidence)
-    peaks = []
-    for (t, r, c, ct), s in zip(records, stats):
-        t = np.asarray(t, float)
-        end = float(ct) if c and ct is not None and np.isfinite(ct) else t[-1]
-        keep = (t >= t[0] + settle_s) & (t <= end)
-        peaks.append(roll_amplitudes(np.asarray(r, float)[keep], s["mean_rad"]))
     allp = np.concatenate(peaks) if peaks else np.empty(0)
     bins = np.radians(np.arange(0.0, 62.0, 1.0)) if amplitude_bins_deg is None else np.radians(np.asarray(amplitude_bins_deg))
     dens, edges = np.histogram(allp, bins=bins, density=False)

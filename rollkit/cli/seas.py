@@ -96,11 +96,10 @@ def _coefficients(args: argparse.Namespace) -> tuple[str, dict | None]:
         if not getattr(args, "decay", None):
             raise ValueError("--roll-damping decay needs the decay records (--decay REC.csv ...)")
         from rollkit.analysis import decay
+        from rollkit.analysis.table2 import decay_coefficients
 
-        fit = decay.fit_decay(_read_decay(args.decay, args), cutoff_hz=getattr(args, "cutoff_hz", None))
-        c = fit.damping.coef
-        coefficients = {"nu": float(c["nu"]), "alpha": float(c["alpha"]), "beta": float(c["beta"]),
-                        "omega": float(fit.omega0)}
+        coefficients = decay_coefficients(decay.fit_decay(_read_decay(args.decay, args),
+                                                          cutoff_hz=getattr(args, "cutoff_hz", None)))
     elif getattr(args, "decay", None):
         raise ValueError(f"--decay: the decay records are used only with --roll-damping decay "
                          f"(got --roll-damping {args.roll_damping})")

@@ -148,8 +148,9 @@ class _SeaStations:
         self.sim = sim
         ship = sim.ship
         hs = max(s.hs_m for s in seas)
-        depth = float(ship.draft_m) + 0.5 * float(ship.lpp_m) * abs(math.sin(0.05)) + 1.5 * hs + 2.0
-        self.n = max(s.n_components for s in seas)
+        # the deepest wetted point below the local surface: the draught, the ends dipping at a pitch
+        # of 0.05 rad, a trough of 1.5 Hs and 2 m of heave
+        depth = float(ship.draft_m) + 0.5 * float(ship.lpp_m) * math.sin(0.05) + 1.5 * hs + 2.0
         nb, ns = len(seas), sim.dx_st.size
         # one set of basis wave numbers per batch (the kernel takes one): the first sea's; every
         # sea's weights fitted on it (realisations of one spectrum have nearly the same energy)

@@ -36,7 +36,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rollkit.core.odeint import rk4_step
 from rollkit.core.seas import IrregularSea
 from rollkit.damping.roll import RollDampingBatch, ViscousRollDamping
 from rollkit.dynamics import gz_loop, steps
@@ -321,7 +320,7 @@ class GrimSimulator:
 
     def _numpy_loop(self, r0, n_steps, stride, dt, tab, dheel, fa, fc, mg, arm, centre, b44, inertia, damper,
                     roll, capsized, capsize_t) -> None:
-        """The reference loop: RK4 over the batch with NumPy (:func:`rollkit.core.odeint.rk4_step`)."""
+        """The reference loop: RK4 over the batch with NumPy (:func:`rollkit.dynamics.hull.roll_rk4_loop`)."""
         g = self.gz
         na, nc, nh = tab.shape
         rows = np.arange(r0.size)
@@ -346,24 +345,11 @@ class GrimSimulator:
                 out = out + wa * ((1 - v) * g0 + v * g1)
             return s * out
 
-        phi, dphi = r0.copy(), np.zeros(r0.size)
-        monitor = steps.BlowUpMonitor(r0.size, 1, dt, ["roll"], g.capsize_angle)
-        for step in range(n_steps):
-            t = step * dt
-            ks = (2 * step, 2 * step + 1, 2 * step + 2)
+        def acc(step, s, x, v):
+            m = mg * (gz_at(x, 2 * step + (0, 1, 2)[s]) - arm * np.cos(x))
+            return -(b44 * v + damper.moment(x - centre, v) + m) / inertia
 
-            def acc(x, v, s):
-                m = mg * (gz_at(x, ks[s]) - arm * np.cos(x))
-                return -(b44 * v + damper.moment(x - centre, v) + m) / inertia
+        from rollkit.dynamics.hull import roll_rk4_loop
 
-            phi_n, dphi_n = rk4_step(acc, phi, dphi, dt)
-            monitor.step(t + dt, phi[:, None], phi_n[:, None], ~capsized)
-            newly = (np.abs(phi_n) >= g.capsize_angle) & ~capsized
-            if newly.any():
-                monitor.capsize(t + dt, newly, phi, phi_n)
-            capsized |= newly
-            capsize_t[newly] = t + dt
-            phi = np.where(capsized & ~newly, phi, phi_n)
-            dphi = np.where(capsized, 0.0, dphi_n)
-            if (step + 1) % stride == 0:
-                roll[(step + 1) // stride] = phi
+        roll_rk4_loop(acc, r0.copy(), np.zeros(r0.size), n_steps, dt, stride, g.capsize_angle, roll, capsized,
+                      capsize_t)

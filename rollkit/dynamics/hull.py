@@ -1103,24 +1103,36 @@ class GZSimulator:
                 self.capsize_angle, compiled, n_out, heel_arm_m=arm, damping_centre_rad=centre)
             n_steps = 0
             _check_gz_samples(roll, capsized, capsize_t, dt, stride, self.capsize_angle)
-        monitor = steps.BlowUpMonitor(nb, 1, dt, ["roll"], self.capsize_angle)
-        for step in range(n_steps):
-            t = step * dt
-            stage_t = (t, t + 0.5 * dt, t + dt)
-            phi_n, dphi_n = rk4_step(lambda x, v, s: acc(stage_t[s], x, v), phi, dphi, dt)
-            monitor.step(t + dt, phi[:, None], phi_n[:, None], ~capsized)
-            newly = (np.abs(phi_n) >= self.capsize_angle) & ~capsized
-            if newly.any():
-                monitor.capsize(t + dt, newly, phi, phi_n)
-            capsized |= newly
-            capsize_t[newly] = t + dt
-            phi = np.where(capsized & ~newly, phi, phi_n)
-            dphi = np.where(capsized, 0.0, dphi_n)
-            if (step + 1) % stride == 0:
-                roll[(step + 1) // stride] = phi
+        roll_rk4_loop(lambda step, s, x, v: acc(step * dt + (0.0, 0.5 * dt, dt)[s], x, v), phi, dphi, n_steps, dt,
+                      stride, self.capsize_angle, roll, capsized, capsize_t)
         time = np.arange(n_out) * dt * stride
         return GZRun(time, roll, capsized, capsize_t, float(we), float(dt), float(omega_r), float(wn),
                      ";".join(sorted({d.label for d in dampers})))
+
+
+def roll_rk4_loop(acc: Callable, phi: np.ndarray, dphi: np.ndarray, n_steps: int, dt: float, stride: int,
+                  capsize_rad: float, roll: np.ndarray, capsized: np.ndarray, capsize_t: np.ndarray) -> None:
+    """The 1-DOF roll rungs' NumPy step loop (gz, Grim's wave): RK4 over a batch, capsize frozen, in place.
+
+    ``acc(step, stage, φ, φ')`` is the roll acceleration at the stage (0: ``t``, 1: ``t + dt/2``,
+    2: ``t + dt``) of a step; ``roll`` (n_out, batch) takes every ``stride``-th state, ``capsized`` and
+    ``capsize_t`` (batch,) the capsizes (a run crossing ``capsize_rad`` is held from the next step
+    on). A numerical blow-up raises (:class:`rollkit.dynamics.steps.BlowUpMonitor`), never a capsize.
+    """
+    monitor = steps.BlowUpMonitor(phi.size, 1, dt, ["roll"], capsize_rad)
+    for step in range(n_steps):
+        t = step * dt
+        phi_n, dphi_n = rk4_step(lambda x, v, s: acc(step, s, x, v), phi, dphi, dt)
+        monitor.step(t + dt, phi[:, None], phi_n[:, None], ~capsized)
+        newly = (np.abs(phi_n) >= capsize_rad) & ~capsized
+        if newly.any():
+            monitor.capsize(t + dt, newly, phi, phi_n)
+        capsized |= newly
+        capsize_t[newly] = t + dt
+        phi = np.where(capsized & ~newly, phi, phi_n)
+        dphi = np.where(capsized, 0.0, dphi_n)
+        if (step + 1) % stride == 0:
+            roll[(step + 1) // stride] = phi
 
 
 def _check_gz_samples(roll: np.ndarray, capsized: np.ndarray, capsize_t: np.ndarray, dt: float, stride: int,

@@ -43,7 +43,7 @@ from rollkit.hydrodynamics.retardation import RadiationModel
 from rollkit.ship import Ship
 
 __all__ = ["DAMPING_KINDS", "DECAY_RADIATION", "free_decay_damping", "response_frequency", "roll_damping_for",
-           "simulate_ship"]
+           "ship_simulator", "simulate_ship"]
 
 DAMPING_KINDS = ("none", "ikeda", "blended", "decay", "coefficients")
 DECAY_RADIATION = ("rung", "strip")
@@ -208,6 +208,37 @@ def roll_damping_for(kind: str, ship: Ship, radiation: RadiationModel, *, omega:
     raise ValueError(f"roll damping must be one of {', '.join(DAMPING_KINDS)}, got {kind!r}")
 
 
+def ship_simulator(ship: Ship, rung: str, *, speed_m_s: float, radiation_model: RadiationModel,
+                   radiation: str = "memory", stretching: str = "wheeler", smith: bool = True,
+                   capsize_angle_rad: float | None = None,
+                   course_keeping: bool = False) -> "GZSimulator | HullSimulator":
+    """The simulator of a rung for a ship file's ship, without its roll damping.
+
+    The ship's transverse offset of G (``tcg_m``) is the heeling arm on every rung; its
+    ``model_changes`` are the gz rung's :class:`rollkit.dynamics.restoring.RestoringChange` and
+    refused on the 3dof/6dof rungs (ValueError). ``course_keeping`` adds
+    :class:`rollkit.dynamics.forces.CourseKeeping` to the hull rungs' standard force models.
+    """
+    changes = dict(getattr(ship, "model_changes", None) or {})
+    tcg = float(getattr(ship, "tcg_m", 0.0) or 0.0)
+    if changes and rung != "gz":
+        raise ValueError(f"{ship.source or ship.name}: model_changes ({', '.join(sorted(changes))}) change the gz "
+                         f"rung's restoring in waves and have no hull meaning; the {rung} rung cannot take them "
+                         "(use the gz rung)")
+    if rung == "gz":
+        from rollkit.dynamics.restoring import RestoringChange
+
+        restoring = RestoringChange(heel_arm_m=tcg, **changes) if (tcg or changes) else None
+        return GZSimulator(ship, speed_m_s=speed_m_s, radiation_model=radiation_model, smith=smith,
+                           capsize_angle_rad=capsize_angle_rad, restoring=restoring)
+    from rollkit.dynamics import forces as fm
+
+    models = fm.standard_forces(radiation) + ([fm.CourseKeeping()] if course_keeping else [])
+    return HullSimulator(ship, rung, speed_m_s=speed_m_s, radiation=radiation, stretching=stretching, smith=smith,
+                         radiation_model=radiation_model, capsize_angle_rad=capsize_angle_rad, heel_arm_m=tcg,
+                         forces=models)
+
+
 def simulate_ship(ship: Ship, *, rung: str = "6dof", radiation: str = "memory", roll_damping: str = "none",
                   coefficients: dict | None = None, wave: RegularWave | None = None, speed_m_s: float = 0.0,
                   duration_s: float = 1500.0, dt_s: float | None = None, roll0_rad: float = math.radians(2.0),
@@ -233,26 +264,10 @@ def simulate_ship(ship: Ship, *, rung: str = "6dof", radiation: str = "memory", 
         The ladder's result schema (:mod:`rollkit.dynamics.result`), ``attrs["damping"]`` naming
         the damping and, for ``blended``, ``attrs["blended_amplitude_rad"]``.
     """
-    changes = dict(getattr(ship, "model_changes", None) or {})
-    tcg = float(getattr(ship, "tcg_m", 0.0) or 0.0)
-    if changes and rung != "gz":
-        raise ValueError(f"{ship.source or ship.name}: model_changes ({', '.join(sorted(changes))}) change the gz "
-                         f"rung's restoring in waves and have no hull meaning; the {rung} rung cannot take them "
-                         "(use the gz rung)")
     rad = radiation_model if radiation_model is not None else RadiationModel.from_ship(ship, speed_m_s)
     omega = response_frequency(ship, rad, wave, speed_m_s)
-    if rung == "gz":
-        from rollkit.dynamics.restoring import RestoringChange
-
-        restoring = RestoringChange(heel_arm_m=tcg, **changes) if (tcg or changes) else None
-        sim = GZSimulator(ship, speed_m_s=speed_m_s, radiation_model=rad, smith=smith,
-                          capsize_angle_rad=capsize_angle_rad, restoring=restoring)
-    else:
-        from rollkit.dynamics import forces as fm
-
-        models = fm.standard_forces(radiation) + ([fm.CourseKeeping()] if course_keeping else [])
-        sim = HullSimulator(ship, rung, speed_m_s=speed_m_s, radiation=radiation, stretching=stretching, smith=smith,
-                            radiation_model=rad, capsize_angle_rad=capsize_angle_rad, heel_arm_m=tcg, forces=models)
+    sim = ship_simulator(ship, rung, speed_m_s=speed_m_s, radiation=radiation, stretching=stretching, smith=smith,
+                         radiation_model=rad, capsize_angle_rad=capsize_angle_rad, course_keeping=course_keeping)
     damping = roll_damping_for(roll_damping, ship, rad, omega=omega, speed_m_s=speed_m_s, coefficients=coefficients,
                                simulator=sim, decay_radiation=decay_radiation)
     sim.roll_damping = damping

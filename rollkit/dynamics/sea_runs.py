@@ -41,7 +41,7 @@ def simulate_sea(ship: Ship, seas: IrregularSea | Sequence[IrregularSea], *, run
     Parameters
     ----------
     ship
-        The ship (its ``tcg_m`` and ``model_changes`` act as on the gz rung).
+        The ship (its ``tcg_m`` and ``model_changes`` act as in :func:`~rollkit.dynamics.ladder.ship_simulator`).
     seas
         One :class:`~rollkit.core.seas.IrregularSea` per run.
     rung
@@ -71,8 +71,7 @@ def simulate_sea(ship: Ship, seas: IrregularSea | Sequence[IrregularSea], *, run
         metadata (of the first run).
     """
     from rollkit.dynamics import grim
-    from rollkit.dynamics.hull import GZSimulator
-    from rollkit.dynamics.ladder import roll_damping_for
+    from rollkit.dynamics.ladder import roll_damping_for, ship_simulator
 
     seas = [seas] if isinstance(seas, IrregularSea) else list(seas)
     if rung not in ("gz", "3dof", "6dof"):
@@ -81,17 +80,12 @@ def simulate_sea(ship: Ship, seas: IrregularSea | Sequence[IrregularSea], *, run
         raise ValueError(f"roll damping in an irregular sea must be one of {', '.join(SEA_DAMPING_KINDS)}, got "
                          f"{roll_damping!r}" + (" (blended iterates on a steady amplitude, which an irregular sea "
                                                 "does not have)" if roll_damping == "blended" else ""))
-    changes = dict(getattr(ship, "model_changes", None) or {})
-    tcg = float(getattr(ship, "tcg_m", 0.0) or 0.0)
     rad = radiation_model if radiation_model is not None else RadiationModel.from_ship(ship, speed_m_s)
     if rung != "gz":
         return _hull_sea(ship, seas, rung, roll_damping, coefficients, speed_m_s, duration_s, dt_s, roll0_rad, smith,
-                         rad, capsize_angle_rad, sample_dt_s, decay_radiation, changes, tcg, progress, radiation)
-    from rollkit.dynamics.restoring import RestoringChange
-
-    restoring = RestoringChange(heel_arm_m=tcg, **changes) if (tcg or changes) else None
-    sim = GZSimulator(ship, speed_m_s=speed_m_s, radiation_model=rad, smith=smith,
-                      capsize_angle_rad=capsize_angle_rad, restoring=restoring)
+                         rad, capsize_angle_rad, sample_dt_s, decay_radiation, progress, radiation)
+    sim = ship_simulator(ship, "gz", speed_m_s=speed_m_s, radiation_model=rad, smith=smith,
+                         capsize_angle_rad=capsize_angle_rad)
     omega = sim.roll_frequency(None)
     damping = roll_damping_for(roll_damping, ship, rad, omega=omega, speed_m_s=speed_m_s, coefficients=coefficients,
                                simulator=sim, decay_radiation=decay_radiation)
@@ -128,20 +122,13 @@ def simulate_sea(ship: Ship, seas: IrregularSea | Sequence[IrregularSea], *, run
 
 
 def _hull_sea(ship, seas, rung, roll_damping, coefficients, speed, duration_s, dt_s, roll0_rad, smith, rad,
-              capsize_angle_rad, sample_dt_s, decay_radiation, changes, tcg, progress, radiation) -> xr.Dataset:
+              capsize_angle_rad, sample_dt_s, decay_radiation, progress, radiation) -> xr.Dataset:
     """:func:`simulate_sea` on the 3dof/6dof rungs (HullSimulator with the standard force models)."""
-    from rollkit.dynamics.hull import HullSimulator
-    from rollkit.dynamics.ladder import roll_damping_for
-
-    if changes:
-        raise ValueError(f"{ship.source or ship.name}: model_changes ({', '.join(sorted(changes))}) change the gz "
-                         f"rung's restoring in waves and have no hull meaning; the {rung} rung cannot take them")
-    from rollkit.dynamics import forces as fm
+    from rollkit.dynamics.ladder import roll_damping_for, ship_simulator
 
     # under way the bare hull loses its course (directional instability): an autopilot holds it
-    models = fm.standard_forces(radiation) + ([fm.CourseKeeping()] if speed > 0 else [])
-    sim = HullSimulator(ship, rung, speed_m_s=speed, radiation=radiation, smith=smith, radiation_model=rad,
-                        capsize_angle_rad=capsize_angle_rad, heel_arm_m=tcg, forces=models)
+    sim = ship_simulator(ship, rung, speed_m_s=speed, radiation=radiation, smith=smith, radiation_model=rad,
+                         capsize_angle_rad=capsize_angle_rad, course_keeping=speed > 0)
     omega = sim.natural_frequencies()["roll"]
     damping = roll_damping_for(roll_damping, ship, rad, omega=omega, speed_m_s=speed, coefficients=coefficients,
                                simulator=sim, decay_radiation=decay_radiation)
