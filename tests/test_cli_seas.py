@@ -164,24 +164,31 @@ def test_simulate_sea_on_the_hull_rungs(cache, capsys, rung, tmp_path):
 
 
 def test_course_keeping_flag(cache, capsys, tmp_path):
-    """--course-keeping holds the 6dof course under way (the bare hull warns that it lost it); refused on gz
-    and on the Mathieu rung."""
+    """Under way the 6dof rung holds its course by default (the autopilot); --no-course-keeping gives the
+    bare hull, which warns that it lost it; the flags are refused on gz and on the Mathieu rung."""
     from rollkit.core.units import KNOT_M_S
     from rollkit.ship import load_ship
 
     cli._radiation_model(load_ship(SHIP), SHIP, 10 * KNOT_M_S)
     common = ["simulate", "--ship", SHIP, "--rung", "6dof", "--speed-kn", "10", "--duration-s", "300"]
-    assert _main(common + ["--json"]) == 0
+    assert _main(common + ["--no-course-keeping", "--json"]) == 0
     out, err = capsys.readouterr()
     assert "lost its course" in err
-    out_csv = tmp_path / "held.csv"
-    assert _main(common + ["--course-keeping", "--out", str(out_csv), "--json"]) == 0
-    out, err = capsys.readouterr()
-    assert "lost its course" not in err
-    rows = [ln for ln in out_csv.read_text().splitlines() if not ln.startswith("#")]
-    yaw = [abs(float(r.split(",")[6])) for r in rows[1:]]
-    assert max(yaw) < 1.0
+    assert "course_keeping" not in [f["model"] for f in json.loads(out)["forces"]]
+    for flags in ([], ["--course-keeping"]):
+        out_csv = tmp_path / f"held{len(flags)}.csv"
+        assert _main(common + flags + ["--out", str(out_csv), "--json"]) == 0
+        out, err = capsys.readouterr()
+        assert "lost its course" not in err
+        assert json.loads(out)["forces"][-1]["model"] == "course_keeping"
+        rows = [ln for ln in out_csv.read_text().splitlines() if not ln.startswith("#")]
+        yaw = [abs(float(r.split(",")[6])) for r in rows[1:]]
+        assert max(yaw) < 1.0
     for argv, match in ((["simulate", "--ship", SHIP, "--rung", "gz", "--course-keeping"], "gz rung has no yaw"),
-                        (["simulate", "--model", "m.json", "--course-keeping"], "--course-keeping belongs")):
+                        (["simulate", "--ship", SHIP, "--rung", "gz", "--no-course-keeping"], "gz rung has no yaw"),
+                        (["simulate", "--ship", SHIP, "--sea", "jonswap", "--hs-m", "6", "--tp-s", "12",
+                          "--no-course-keeping"], "gz rung has no yaw"),
+                        (["simulate", "--model", "m.json", "--course-keeping"], "--course-keeping belongs"),
+                        (["simulate", "--model", "m.json", "--no-course-keeping"], "--no-course-keeping belongs")):
         assert _main(argv) != 0
         assert match in capsys.readouterr()[1]

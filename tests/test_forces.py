@@ -147,19 +147,23 @@ def test_one_component_sea_is_the_regular_wave_on_the_6dof_rung(c11, rad):
     assert float(b["wave_height"][0]) == pytest.approx(2.0 * math.sqrt(2.0) * 3.0, rel=1e-12)
 
 
-def test_course_keeping_holds_the_course_the_bare_hull_loses_at_speed(c11):
+def test_course_keeping_holds_the_course_the_bare_hull_loses_at_speed(c11, rad):
     """At 10 kn the bare 6dof hull is directionally unstable (yaw grows without bound, the run
     warns); the CourseKeeping autopilot (linear only: the compiled loop takes it) holds it."""
     from rollkit.core.units import KNOT_M_S
     from rollkit import RollkitWarning
 
     rad10 = RadiationModel.from_ship(c11, 10 * KNOT_M_S)
-    bare = HullSimulator(c11, "6dof", speed_m_s=10 * KNOT_M_S, radiation_model=rad10)
+    bare = HullSimulator(c11, "6dof", speed_m_s=10 * KNOT_M_S, radiation_model=rad10, forces=fm.standard_forces())
     with pytest.warns(RollkitWarning, match="lost its course"):
         ds = bare.simulate(None, duration_s=300.0, analyse=False)
     assert ds.attrs["course_lost_runs"] == 1
-    held = HullSimulator(c11, "6dof", speed_m_s=10 * KNOT_M_S, radiation_model=rad10,
-                         forces=fm.standard_forces() + [fm.CourseKeeping()])
+    # the default list under way on 6dof has the autopilot (default_forces); at rest, and on 3dof, it has not
+    held = HullSimulator(c11, "6dof", speed_m_s=10 * KNOT_M_S, radiation_model=rad10)
+    assert isinstance(held.forces[-1], fm.CourseKeeping)
+    assert not any(isinstance(m, fm.CourseKeeping) for m in HullSimulator(c11, "6dof", radiation_model=rad).forces)
+    assert not any(isinstance(m, fm.CourseKeeping)
+                   for m in HullSimulator(c11, "3dof", speed_m_s=10 * KNOT_M_S, radiation_model=rad10).forces)
     ds = held.simulate(RegularWave(6.0, 262.0, heading_rad=math.pi), duration_s=300.0, analyse=False)
     assert float(np.abs(ds["yaw"]).max()) < math.radians(1.0)
     assert ds.attrs["course_lost_runs"] == 0

@@ -11,7 +11,8 @@ import sys
 from collections.abc import Sequence
 
 from rollkit.cli.common import (PROGRESS_DELAY_S, _check_out, _finite, _print_json, _radiation_model, _read_decay,
-                                 _read_options, _refuse_ship_changes, cache_dir, read_roll_damping_file)
+                                 _read_options, _refuse_ship_changes, cache_dir, course_flag, hull_forces,
+                                 read_roll_damping_file)
 
 __all__ = ["build_parser", "cache_dir", "main", "read_roll_damping_file"]
 
@@ -317,8 +318,11 @@ def _simulate_dispatch(args: argparse.Namespace) -> int:
     if args.sea is not None or sea_flags:
         raise ValueError(f"{'--sea' if args.sea is not None else sea_flags[0]}: irregular seas run on the hull "
                          "rungs (--ship SHIP.json), not on the Mathieu rung (--model)")
-    if getattr(args, "course_keeping", False):
-        raise ValueError("--course-keeping belongs to the hull rungs (--ship SHIP.json --rung 3dof|6dof), not to --model")
+    if getattr(args, "course_keeping", None) is not None:
+        raise ValueError(f"{course_flag(args)} belongs to the hull rungs (--ship SHIP.json --rung 3dof|6dof), "
+                         "not to --model")
+    if getattr(args, "forces", None) is not None:
+        raise ValueError("--forces belongs to the hull rungs (--ship SHIP.json --rung 3dof|6dof), not to --model")
     wrong = [_flag(d) for d in _SHIP_ONLY if getattr(args, d) is not None]
     if wrong:
         raise ValueError(f"{wrong[0]} belongs to the hull rungs (--ship SHIP.json), not to --model")
@@ -594,9 +598,12 @@ def _simulate_ship(args: argparse.Namespace) -> int:
             if getattr(args, dest) is not None:
                 raise ValueError(f"{_flag(dest)}: the gz rung integrates roll only (heave and pitch follow the "
                                  "wave quasi-statically); use --rung 3dof or 6dof for an initial heave or pitch")
-        if getattr(args, "course_keeping", False):
-            raise ValueError("--course-keeping: the gz rung has no yaw (it integrates roll only); the autopilot is "
+        if getattr(args, "course_keeping", None) is not None:
+            raise ValueError(f"{course_flag(args)}: the gz rung has no yaw (it integrates roll only); the autopilot is "
                              "for --rung 3dof or 6dof under way")
+        if getattr(args, "forces", None) is not None:
+            raise ValueError("--forces: the gz rung integrates roll only (GZ in waves, no force models); use "
+                             "--rung 3dof or 6dof")
     kind, coefficients = _damping_choice(args)
     if args.out and Path(args.out).suffix.lower() not in (".csv", ".nc"):
         raise ValueError(f"--out {args.out}: expected a .csv or .nc file name")
@@ -604,9 +611,12 @@ def _simulate_ship(args: argparse.Namespace) -> int:
     _check_ship_flags_early(args)
     _ship_wave(args, 9.81, build=False)   # the wave flags' own checks (the ship's gravity below)
 
+    import json
+
     import rollkit
     from rollkit.core import io
     from rollkit.core.units import KNOT_M_S
+    from rollkit.dynamics.force_specs import force_spec
     from rollkit.dynamics.ladder import response_frequency, simulate_ship
     from rollkit.dynamics.result import summary
     from rollkit.dynamics.steps import NumericalBlowUp, StepTooLarge
@@ -624,6 +634,7 @@ def _simulate_ship(args: argparse.Namespace) -> int:
                          "the ship (|cos heading| >= 0.05); use --rung 3dof or 6dof in beam seas")
     speed_kn = args.speed_kn or 0.0
     speed = speed_kn * KNOT_M_S
+    forces = hull_forces(args, rung, radiation, speed) if rung != "gz" else None
     if kind == "decay":
         from rollkit.analysis import decay
 
@@ -644,8 +655,7 @@ def _simulate_ship(args: argparse.Namespace) -> int:
                                wave=wave, speed_m_s=speed, duration_s=args.duration_s, dt_s=args.dt_s,
                                roll0_rad=math.radians(args.roll0_deg), heave0_m=args.heave0_m or 0.0,
                                pitch0_rad=math.radians(args.pitch0_deg or 0.0), radiation_model=rad, progress=bar,
-                               decay_radiation=args.decay_radiation or "rung",
-                               course_keeping=bool(getattr(args, "course_keeping", False)))
+                               decay_radiation=args.decay_radiation or "rung", forces=forces)
     except (StepTooLarge, NumericalBlowUp) as exc:
         raise ValueError(_step_flag_message(exc)) from None
     finally:
@@ -673,6 +683,7 @@ def _simulate_ship(args: argparse.Namespace) -> int:
                                            "encounter_period_s": (2 * math.pi / abs(wave.encounter_frequency(speed))
                                                                   if wave.encounter_frequency(speed) else None)},
         "speed_kn": speed_kn, "duration_s": float(args.duration_s), "dt_s": float(ds.attrs["dt_s"]),
+        "forces": None if forces is None else force_spec(forces),
         "max_roll_deg": float(abs(roll[:n_end]).max()) * deg,
         "final_amplitude_deg": (0.5 * float(quarter.max() - quarter.min()) * deg
                                 if not result["settled"] and not result["capsized"] and quarter.size else None),
@@ -690,6 +701,8 @@ def _simulate_ship(args: argparse.Namespace) -> int:
                 "speed_kn": speed_kn, "duration_s": float(args.duration_s), "dt_s": result["dt_s"],
                 "roll0_deg": args.roll0_deg, "heave0_m": args.heave0_m or 0.0, "pitch0_deg": args.pitch0_deg or 0.0,
                 "capsized": int(result["capsized"]), "rollkit_version": rollkit.__version__}
+        if forces is not None:
+            meta["forces"] = json.dumps(force_spec(forces))
         if args.out.lower().endswith(".nc"):
             out = run.copy()
             out.attrs.update({k: v for k, v in meta.items() if k not in out.attrs})
@@ -1155,9 +1168,15 @@ def build_parser() -> argparse.ArgumentParser:
                      help="initial roll [deg] (default 2 with --ship, 0.5 with --model)")
     sim.add_argument("--heave0-m", type=float, default=None, help="initial heave [m] (--ship, default 0)")
     sim.add_argument("--pitch0-deg", type=float, default=None, help="initial pitch [deg] (--ship, default 0)")
-    sim.add_argument("--course-keeping", action="store_true",
-                     help="6dof: add a yaw autopilot (rollkit.dynamics.forces.CourseKeeping); under way the bare "
-                          "hull loses its course (the C11 at 10 kn within minutes; the run warns; 3dof has no yaw)")
+    sim.add_argument("--course-keeping", action=argparse.BooleanOptionalAction, default=None,
+                     help="6dof: a yaw autopilot (rollkit.dynamics.forces.CourseKeeping), on by default under way, "
+                          "where the bare hull loses its course (the C11 at 10 kn within minutes); "
+                          "--no-course-keeping gives the bare hull (the run warns when its yaw passes 30 deg; "
+                          "3dof has no yaw)")
+    sim.add_argument("--forces", default=None, metavar="FORCES.json",
+                     help="3dof/6dof: the force models to sum, as a list in a JSON file ({\"forces\": [\"standard\", "
+                          "{\"model\": \"constant_force\", \"vector\": [0, 0, 0, 2e7, 0, 0]}]}; a user's class as "
+                          "module:Class or file.py:Class): rollkit.dynamics.force_specs")
     sim.add_argument("--out", default=None, help="write the time series (CSV, or netCDF for .nc)")
     sim.add_argument("--quiet", action="store_true",
                      help="no progress bar (it shows on a terminal for runs longer than a few seconds)")

@@ -182,3 +182,44 @@ def _check_out(out: str | None, flag: str = "--out") -> None:
     except OSError as exc:
         raise ValueError(f"{flag} {out}: cannot be written, the folder {probe} does not take new files "
                          f"({exc.strerror or exc})") from None
+
+
+def course_flag(args: argparse.Namespace) -> str:
+    """The course-keeping flag as the user gave it (``--course-keeping`` or ``--no-course-keeping``)."""
+    return "--no-course-keeping" if getattr(args, "course_keeping", None) is False else "--course-keeping"
+
+
+def hull_forces(args: argparse.Namespace, rung: str, radiation: str, speed_m_s: float) -> list:
+    """The force models of a 3dof/6dof run from ``--forces``, ``--course-keeping`` and ``--radiation``.
+
+    ``--forces FILE.json`` names the list (:func:`rollkit.dynamics.force_specs.read_forces`; its
+    ``"standard"`` entry takes ``--radiation``); without it the list is the standard one with a
+    yaw autopilot as ``--course-keeping``/``--no-course-keeping`` say, by default on the 6dof
+    rung under way (:func:`rollkit.dynamics.forces.default_forces`).
+
+    Raises
+    ------
+    ValueError
+        ``--forces`` with a course-keeping flag; a file whose radiation model differs from
+        ``--radiation`` given on the command line; the file's own errors.
+    """
+    from rollkit.dynamics import force_specs, forces as fm
+
+    keep = getattr(args, "course_keeping", None)
+    path = getattr(args, "forces", None)
+    if path is None:
+        if keep is None:
+            return fm.default_forces(radiation, rung=rung, speed_m_s=speed_m_s)
+        return fm.standard_forces(radiation) + ([fm.CourseKeeping()] if keep else [])
+    if keep is not None:
+        raise ValueError(f"{course_flag(args)}: with --forces {path} the file names the force list (add or leave out "
+                         '{"model": "course_keeping"} there)')
+    models = force_specs.read_forces(path, radiation=radiation)
+    kinds = [m.kind for m in models if isinstance(m, fm.Radiation)]
+    given = getattr(args, "radiation", None)
+    if given is not None and kinds and kinds[0] != given:
+        raise ValueError(f"--radiation {given}: the force file {path} has a {kinds[0]} radiation model")
+    if given is not None and not kinds:
+        raise ValueError(f"--radiation {given}: the force file {path} has no radiation model (add \"standard\" or "
+                         '{"model": "radiation"})')
+    return models

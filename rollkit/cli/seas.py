@@ -7,11 +7,12 @@ and :mod:`rollkit.analysis.roll_statistics`.
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import time
 from pathlib import Path
 
-from rollkit.cli.common import _check_out, _finite, _print_json, _radiation_model
+from rollkit.cli.common import _check_out, _finite, _print_json, _radiation_model, course_flag, hull_forces
 
 __all__ = ["add_sea_arguments", "add_sea_state_parser", "simulate_sea_command", "sea_state_command"]
 
@@ -152,9 +153,12 @@ def simulate_sea_command(args: argparse.Namespace) -> int:
         if getattr(args, dest, None) is not None:
             raise ValueError(f"{flag}: irregular-sea runs start from the calm equilibrium with an initial roll only")
     _common_checks(args)
-    if args.rung == "gz" and getattr(args, "course_keeping", False):
-        raise ValueError("--course-keeping: the gz rung has no yaw; irregular-sea runs on 3dof/6dof under way include "
-                         "the autopilot anyway")
+    if args.rung == "gz" and getattr(args, "course_keeping", None) is not None:
+        raise ValueError(f"{course_flag(args)}: the gz rung has no yaw (Grim's effective wave, roll only); the "
+                         "autopilot is for --rung 3dof or 6dof under way (on by default on 6dof)")
+    if args.rung == "gz" and getattr(args, "forces", None) is not None:
+        raise ValueError("--forces: the gz rung (Grim's effective wave) integrates roll only, with no force models; "
+                         "use --rung 3dof or 6dof")
     if args.rung == "gz" and getattr(args, "radiation", None) not in (None, "constant"):
         raise ValueError("--radiation memory: the gz rung takes A44 and B44 at the natural roll frequency (constant); "
                          "use --rung 3dof or 6dof for the memory form")
@@ -173,11 +177,14 @@ def simulate_sea_command(args: argparse.Namespace) -> int:
     from rollkit.analysis.roll_statistics import roll_statistics
     from rollkit.core.seas import irregular_sea
     from rollkit.core.units import KNOT_M_S
+    from rollkit.dynamics.force_specs import force_spec
     from rollkit.dynamics.sea_runs import simulate_sea
     from rollkit.ship import load_ship
 
     ship = load_ship(args.ship)
     speed = (args.speed_kn or 0.0) * KNOT_M_S
+    radiation = getattr(args, "radiation", None) or "memory"
+    forces = hull_forces(args, args.rung, radiation, speed) if args.rung != "gz" else None
     heading = math.radians(args.heading_deg or 0.0)
     sea = irregular_sea(spectrum, components=comps, seed=seed, heading_rad=heading, spreading_s=args.spreading_s,
                         g=float(ship.g_m_s2))
@@ -186,7 +193,7 @@ def simulate_sea_command(args: argparse.Namespace) -> int:
     ds = simulate_sea(ship, [sea], rung=args.rung, roll_damping=kind, coefficients=coefficients, speed_m_s=speed,
                       duration_s=args.duration_s, dt_s=args.dt_s, roll0_rad=math.radians(roll0), radiation_model=rad,
                       decay_radiation=getattr(args, "decay_radiation", None) or "rung",
-                      radiation=getattr(args, "radiation", None) or "memory")
+                      radiation=radiation, forces=forces)
     t_sim = time.perf_counter() - t_sim
     if "wave" not in ds:   # gz: the elevation at midship in the ship's frame, sampled with the roll
         wave = sea.phasor_sums(ds["time"].values, sea.amplitude_m, 0.0, 0.0, speed)[0].real
@@ -210,6 +217,7 @@ def simulate_sea_command(args: argparse.Namespace) -> int:
                         for lv, e, h in zip(st["levels_deg"], st["events"], st["half_cycles"])},
         "capsized": bool(run["capsized"]), "capsize_time_s": float(run["capsize_time"]) if bool(run["capsized"]) else None,
         "grim_clipped_fraction": float(ds.attrs["grim_clipped_fraction"]) if "grim_clipped_fraction" in ds.attrs else None,
+        "forces": None if forces is None else force_spec(forces),
         "data": "synthetic sea (a seeded realisation of the spectrum) on the ship file's hull",
         "wall_s": time.perf_counter() - start, "simulation_wall_s": t_sim,
     }
@@ -225,6 +233,8 @@ def simulate_sea_command(args: argparse.Namespace) -> int:
                 "heading_deg": math.degrees(heading), "speed_kn": args.speed_kn or 0.0,
                 "duration_s": float(args.duration_s), "dt_s": float(ds.attrs["dt_s"]), "roll0_deg": roll0,
                 "capsized": int(result["capsized"]), "rollkit_version": rollkit.__version__}
+        if forces is not None:
+            meta["forces"] = json.dumps(force_spec(forces))
         _write_sea_run(ds, args.out, meta)
     result = _finite(result)
     if args.json:

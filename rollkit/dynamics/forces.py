@@ -36,7 +36,7 @@ import numpy as np
 from rollkit.damping.roll import RollDampingBatch
 
 __all__ = ["ConstantForce", "CourseKeeping", "Diffraction", "ForceModel", "HydrostaticFroudeKrylov", "Radiation", "RollDamping",
-           "RunSetup", "StationKeeping", "standard_forces"]
+           "RunSetup", "StationKeeping", "default_forces", "standard_forces"]
 
 
 @dataclass
@@ -436,3 +436,17 @@ class ConstantForce(ForceModel):
 def standard_forces(radiation: str = "memory") -> list[ForceModel]:
     """Today's model as a list: pressure and weight, diffraction, viscous roll damping, radiation, station keeping."""
     return [HydrostaticFroudeKrylov(), Diffraction(), RollDamping(), Radiation(radiation), StationKeeping()]
+
+
+def default_forces(radiation: str = "memory", *, rung: str = "6dof", speed_m_s: float = 0.0) -> list[ForceModel]:
+    """The force list a :class:`~rollkit.dynamics.hull.HullSimulator` takes when it is given none.
+
+    :func:`standard_forces`, and on the ``6dof`` rung under way (``speed_m_s > 0``) a
+    :class:`CourseKeeping` autopilot: the bare hull is directionally unstable at speed (the C11
+    at 10 kn yaws 746° in 300 s of calm water), and a tank model at speed is steered or towed
+    on its course. The ``3dof`` rung has no yaw, so its list is the standard one.
+    """
+    models = standard_forces(radiation)
+    if rung == "6dof" and speed_m_s > 0:
+        models.append(CourseKeeping())
+    return models

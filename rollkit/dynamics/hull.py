@@ -195,8 +195,12 @@ class HullSimulator:
         static heel :attr:`heel_eq`.
     forces : sequence of ForceModel, optional
         The force models (:mod:`rollkit.dynamics.forces`), summed in order at every stage;
-        default :func:`~rollkit.dynamics.forces.standard_forces` of ``radiation``. With exactly
-        that list the compiled loop runs; any other list (an added force, a model left out)
+        default :func:`~rollkit.dynamics.forces.default_forces`: the
+        :func:`~rollkit.dynamics.forces.standard_forces` of ``radiation``, and on the 6dof rung
+        under way (``speed_m_s > 0``) a :class:`~rollkit.dynamics.forces.CourseKeeping` autopilot
+        (the bare hull is directionally unstable at speed; pass ``standard_forces(radiation)``
+        for the hull without it). With the standard list, or it plus linear-only models such as
+        CourseKeeping, the compiled loop runs; any other list (an added force, a model left out)
         the Python loop. The list's Radiation model (at most one) sets :attr:`radiation`
         (``"none"`` without one).
     """
@@ -217,7 +221,8 @@ class HullSimulator:
         from rollkit.dynamics import forces as _forces
 
         #: the force models summed at every stage (:mod:`rollkit.dynamics.forces`), in this order
-        self.forces = list(forces) if forces is not None else _forces.standard_forces(radiation)
+        self.forces = (list(forces) if forces is not None
+                       else _forces.default_forces(radiation, rung=rung, speed_m_s=self.speed))
         kinds = [m.kind for m in self.forces if isinstance(m, _forces.Radiation)]
         if len(kinds) > 1:
             raise ValueError("forces: at most one Radiation model")

@@ -29,7 +29,8 @@ rung adds only what it does not already give. Two ways (``decay_radiation``):
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 import xarray as xr
@@ -42,8 +43,11 @@ from rollkit.dynamics.hull import GZSimulator, HullSimulator, RegularWave
 from rollkit.hydrodynamics.retardation import RadiationModel
 from rollkit.ship import Ship
 
-__all__ = ["DAMPING_KINDS", "DECAY_RADIATION", "free_decay_damping", "response_frequency", "roll_damping_for",
-           "ship_simulator", "simulate_ship"]
+if TYPE_CHECKING:  # pragma: no cover
+    from rollkit.dynamics.forces import ForceModel
+
+__all__ = ["DAMPING_KINDS", "DECAY_RADIATION", "check_damping_model", "free_decay_damping", "response_frequency",
+           "roll_damping_for", "ship_simulator", "simulate_ship"]
 
 DAMPING_KINDS = ("none", "ikeda", "blended", "decay", "coefficients")
 DECAY_RADIATION = ("rung", "strip")
@@ -211,14 +215,24 @@ def roll_damping_for(kind: str, ship: Ship, radiation: RadiationModel, *, omega:
 def ship_simulator(ship: Ship, rung: str, *, speed_m_s: float, radiation_model: RadiationModel,
                    radiation: str = "memory", stretching: str = "wheeler", smith: bool = True,
                    capsize_angle_rad: float | None = None,
-                   course_keeping: bool = False) -> "GZSimulator | HullSimulator":
+                   course_keeping: bool | None = None,
+                   forces: "Sequence[ForceModel] | None" = None) -> "GZSimulator | HullSimulator":
     """The simulator of a rung for a ship file's ship, without its roll damping.
 
     The ship's transverse offset of G (``tcg_m``) is the heeling arm on every rung; its
     ``model_changes`` are the gz rung's :class:`rollkit.dynamics.restoring.RestoringChange` and
-    refused on the 3dof/6dof rungs (ValueError). ``course_keeping`` adds
-    :class:`rollkit.dynamics.forces.CourseKeeping` to the hull rungs' standard force models.
+    refused on the 3dof/6dof rungs (ValueError). The hull rungs' force models: ``forces`` if
+    given (e.g. :func:`rollkit.dynamics.force_specs.read_forces`), else the standard list
+    (:func:`rollkit.dynamics.forces.standard_forces`) with a
+    :class:`~rollkit.dynamics.forces.CourseKeeping` autopilot when ``course_keeping`` is True,
+    without when False, and by default (None) on the 6dof rung under way
+    (:func:`~rollkit.dynamics.forces.default_forces`). The gz rung refuses both (ValueError).
     """
+    if rung == "gz" and (forces is not None or course_keeping):
+        raise ValueError("the gz rung integrates roll only: it takes no force models or course keeping "
+                         "(use the 3dof or 6dof rung)")
+    if forces is not None and course_keeping is not None:
+        raise ValueError("course_keeping: the given force list decides (add or leave out CourseKeeping there)")
     changes = dict(getattr(ship, "model_changes", None) or {})
     tcg = float(getattr(ship, "tcg_m", 0.0) or 0.0)
     if changes and rung != "gz":
@@ -233,10 +247,32 @@ def ship_simulator(ship: Ship, rung: str, *, speed_m_s: float, radiation_model: 
                            capsize_angle_rad=capsize_angle_rad, restoring=restoring)
     from rollkit.dynamics import forces as fm
 
-    models = fm.standard_forces(radiation) + ([fm.CourseKeeping()] if course_keeping else [])
+    if forces is not None:
+        models = list(forces)
+    elif course_keeping is None:
+        models = fm.default_forces(radiation, rung=rung, speed_m_s=speed_m_s)
+    else:
+        models = fm.standard_forces(radiation) + ([fm.CourseKeeping()] if course_keeping else [])
     return HullSimulator(ship, rung, speed_m_s=speed_m_s, radiation=radiation, stretching=stretching, smith=smith,
                          radiation_model=radiation_model, capsize_angle_rad=capsize_angle_rad, heel_arm_m=tcg,
                          forces=models)
+
+
+def check_damping_model(forces: "Sequence[ForceModel] | None", roll_damping: str) -> None:
+    """Refuse a viscous roll damping (other than ``"none"``) for a force list that has no model to take it.
+
+    Raises
+    ------
+    ValueError
+        ``forces`` given without a :class:`~rollkit.dynamics.forces.RollDamping` and ``roll_damping`` not ``"none"``.
+    """
+    if forces is None or roll_damping == "none":
+        return
+    from rollkit.dynamics import forces as fm
+
+    if not any(isinstance(m, fm.RollDamping) for m in forces):
+        raise ValueError(f"roll damping {roll_damping!r}: the force list has no viscous roll damping model "
+                         "(RollDamping, 'viscous_roll_damping' in a force file) to take it")
 
 
 def simulate_ship(ship: Ship, *, rung: str = "6dof", radiation: str = "memory", roll_damping: str = "none",
@@ -245,13 +281,18 @@ def simulate_ship(ship: Ship, *, rung: str = "6dof", radiation: str = "memory", 
                   heave0_m: float = 0.0, pitch0_rad: float = 0.0, stretching: str = "wheeler", smith: bool = True,
                   radiation_model: RadiationModel | None = None, capsize_angle_rad: float | None = None,
                   progress: Callable[[int, int], None] | None = None, decay_radiation: str = "rung",
-                  course_keeping: bool = False) -> xr.Dataset:
+                  course_keeping: bool | None = None,
+                  forces: "Sequence[ForceModel] | None" = None) -> xr.Dataset:
     """Simulate one run of the ship on a hull rung (see the module docstring).
 
     ``decay_radiation`` chooses how decay (and coefficient-file) damping is split from what
-    the rung already gives (:func:`decay_roll_damping`). ``course_keeping`` adds
-    :class:`rollkit.dynamics.forces.CourseKeeping` (a yaw autopilot) on the 3dof/6dof rungs: under
-    way the bare hull is directionally unstable (the C11 at 10 kn loses its course in minutes).
+    the rung already gives (:func:`decay_roll_damping`). ``course_keeping`` and ``forces`` choose
+    the hull rungs' force models as in :func:`ship_simulator`: by default the 6dof rung under way
+    has a yaw autopilot (:class:`rollkit.dynamics.forces.CourseKeeping`), since the bare hull is
+    directionally unstable (the C11 at 10 kn loses its course in minutes); ``course_keeping=False``
+    gives the bare hull. A ``forces`` list without a
+    :class:`~rollkit.dynamics.forces.RollDamping` model refuses a ``roll_damping`` other than
+    ``"none"`` (ValueError).
 
     The ship's transverse offset of G (``ship.tcg_m``) is the simulator's heeling arm on every
     rung; its ``model_changes`` (the restoring in waves changed, no hull meaning) are the gz
@@ -267,7 +308,9 @@ def simulate_ship(ship: Ship, *, rung: str = "6dof", radiation: str = "memory", 
     rad = radiation_model if radiation_model is not None else RadiationModel.from_ship(ship, speed_m_s)
     omega = response_frequency(ship, rad, wave, speed_m_s)
     sim = ship_simulator(ship, rung, speed_m_s=speed_m_s, radiation=radiation, stretching=stretching, smith=smith,
-                         radiation_model=rad, capsize_angle_rad=capsize_angle_rad, course_keeping=course_keeping)
+                         radiation_model=rad, capsize_angle_rad=capsize_angle_rad, course_keeping=course_keeping,
+                         forces=forces)
+    check_damping_model(forces, roll_damping)
     damping = roll_damping_for(roll_damping, ship, rad, omega=omega, speed_m_s=speed_m_s, coefficients=coefficients,
                                simulator=sim, decay_radiation=decay_radiation)
     sim.roll_damping = damping

@@ -5,9 +5,10 @@ Rungs: ``gz`` through Grim's effective wave (:class:`rollkit.dynamics.grim.GrimS
 ``3dof`` and ``6dof`` with the sea itself at the stations
 (:class:`rollkit.dynamics.hull.HullSimulator` and its force models: the irregular-sea pressure
 kernel of :mod:`rollkit.hydrostatics.pressure_sea`, per-component diffraction; the Python step
-loop, some 50x slower than Grim's wave). Under way the hull rungs add
-:class:`rollkit.dynamics.forces.CourseKeeping` (a yaw autopilot, 30 s): without it the C11's 6dof
-rung loses its course at 10 kn within minutes (directional instability of the bare hull).
+loop, some 50x slower than Grim's wave). Under way the 6dof rung has by default
+:class:`rollkit.dynamics.forces.CourseKeeping` (a yaw autopilot, 30 s;
+:func:`rollkit.dynamics.forces.default_forces`): without it the C11 loses its course at 10 kn
+within minutes (directional instability of the bare hull).
 """
 
 from __future__ import annotations
@@ -35,7 +36,7 @@ def simulate_sea(ship: Ship, seas: IrregularSea | Sequence[IrregularSea], *, run
                  smith: bool = True, radiation_model: RadiationModel | None = None,
                  capsize_angle_rad: float | None = None, amplitude_step_m: float | None = None,
                  sample_dt_s: float | None = None, decay_radiation: str = "rung", radiation: str = "memory",
-                 progress=None) -> xr.Dataset:
+                 progress=None, course_keeping: bool | None = None, forces=None) -> xr.Dataset:
     """Simulate one run per sea (realisations) of the ship in irregular seas.
 
     Parameters
@@ -60,6 +61,9 @@ def simulate_sea(ship: Ship, seas: IrregularSea | Sequence[IrregularSea], *, run
         roll frequency).
     progress
         ``progress(step, n_steps)`` of the 3dof/6dof rungs.
+    course_keeping, forces
+        The 3dof/6dof rungs' force models, as :func:`~rollkit.dynamics.ladder.ship_simulator`
+        (by default a yaw autopilot on the 6dof rung under way; the gz rung refuses both).
 
     Returns
     -------
@@ -80,10 +84,14 @@ def simulate_sea(ship: Ship, seas: IrregularSea | Sequence[IrregularSea], *, run
         raise ValueError(f"roll damping in an irregular sea must be one of {', '.join(SEA_DAMPING_KINDS)}, got "
                          f"{roll_damping!r}" + (" (blended iterates on a steady amplitude, which an irregular sea "
                                                 "does not have)" if roll_damping == "blended" else ""))
+    if rung == "gz" and (forces is not None or course_keeping):
+        raise ValueError("the gz rung (Grim's effective wave) integrates roll only: it takes no force models or "
+                         "course keeping (use the 3dof or 6dof rung)")
     rad = radiation_model if radiation_model is not None else RadiationModel.from_ship(ship, speed_m_s)
     if rung != "gz":
         return _hull_sea(ship, seas, rung, roll_damping, coefficients, speed_m_s, duration_s, dt_s, roll0_rad, smith,
-                         rad, capsize_angle_rad, sample_dt_s, decay_radiation, progress, radiation)
+                         rad, capsize_angle_rad, sample_dt_s, decay_radiation, progress, radiation,
+                         course_keeping, forces)
     sim = ship_simulator(ship, "gz", speed_m_s=speed_m_s, radiation_model=rad, smith=smith,
                          capsize_angle_rad=capsize_angle_rad)
     omega = sim.roll_frequency(None)
@@ -122,13 +130,15 @@ def simulate_sea(ship: Ship, seas: IrregularSea | Sequence[IrregularSea], *, run
 
 
 def _hull_sea(ship, seas, rung, roll_damping, coefficients, speed, duration_s, dt_s, roll0_rad, smith, rad,
-              capsize_angle_rad, sample_dt_s, decay_radiation, progress, radiation) -> xr.Dataset:
-    """:func:`simulate_sea` on the 3dof/6dof rungs (HullSimulator with the standard force models)."""
-    from rollkit.dynamics.ladder import roll_damping_for, ship_simulator
+              capsize_angle_rad, sample_dt_s, decay_radiation, progress, radiation, course_keeping=None,
+              forces=None) -> xr.Dataset:
+    """:func:`simulate_sea` on the 3dof/6dof rungs (HullSimulator, the force models of :func:`ship_simulator`)."""
+    from rollkit.dynamics.ladder import check_damping_model, roll_damping_for, ship_simulator
 
-    # under way the bare hull loses its course (directional instability): an autopilot holds it
+    # by default the 6dof rung under way has an autopilot (the bare hull loses its course)
     sim = ship_simulator(ship, rung, speed_m_s=speed, radiation=radiation, smith=smith, radiation_model=rad,
-                         capsize_angle_rad=capsize_angle_rad, course_keeping=speed > 0)
+                         capsize_angle_rad=capsize_angle_rad, course_keeping=course_keeping, forces=forces)
+    check_damping_model(forces, roll_damping)
     omega = sim.natural_frequencies()["roll"]
     damping = roll_damping_for(roll_damping, ship, rad, omega=omega, speed_m_s=speed, coefficients=coefficients,
                                simulator=sim, decay_radiation=decay_radiation)
