@@ -19,6 +19,7 @@ NUMBERED = sorted(NOTEBOOKS_DIR.glob("[0-9][0-9]_*.ipynb"))
 # Small, fast parameters per numbered notebook for the smoke runs (filled in by the authors).
 # A notebook not listed runs with {"smoke": True} if it has a `smoke` parameter, else as is.
 SMOKE_PARAMETERS: dict[str, dict[str, object]] = {
+    "00_explore.ipynb": {"duration_s": 300.0, "amplitude_map": False, "interactive": False},
     "01_decay_tests.ipynb": {
         "records_0kn": ["../data/c11/decay/c11_0kn_run1.csv", "../data/c11/decay/c11_0kn_run3.csv"],
         "interactive": False,
