@@ -590,7 +590,7 @@ class Explorer:
         if "roll_std_deg" in r:
             return f"roll std {r['roll_std_deg']:.2f} deg, largest {r['max_roll_deg']:.1f} deg (irregular sea)"
         if not r["settled"]:
-            return f"not settled by t = {float(ds['time'].values[-1]):g} s (largest roll {r['max_roll_deg']:.2f} deg)"
+            return f"not settled by t = {float(ds['time'].values[-1]):.0f} s (largest roll {r['max_roll_deg']:.2f} deg)"
         text = f"steady amplitude {r['steady_amplitude_deg']:.2f} deg"
         if r["onset_time_s"] is not None:
             text += f", onset at {r['onset_time_s']:.0f} s"
