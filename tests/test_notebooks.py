@@ -47,8 +47,8 @@ SMOKE_PARAMETERS: dict[str, dict[str, object]] = {
     "08_irregular_seas.ipynb": {"hs_m": [6.0, 10.0], "tp_s": [12.0], "realisations": 2, "duration_s": 600.0,
                                 "settle_s": 100.0, "components": 100, "trace_duration_s": 600.0, "pdf_realisations": 2,
                                 "polar_speeds_kn": [0.0, 10.0], "polar_headings_deg": [0.0, 180.0],
-                                "polar_realisations": 1, "compare_rungs": ["gz", "3dof"], "compare_realisations": 1,
-                                "compare_duration_s": 120.0},
+                                "polar_realisations": 1, "compare_rungs": ["gz", "3dof-grim", "3dof"],
+                                "compare_realisations": 1, "compare_duration_s": 120.0},
 }
 SMOKE_TIMEOUT = 600  # per cell [s]
 #: what a smoke run must show beyond one figure and the headline: (figures at least, texts in the outputs)
@@ -57,7 +57,8 @@ SMOKE_EXPECTS: dict[str, tuple[int, tuple[str, ...]]] = {
                                               "the paper's question on the")),  # Figs. 3-5, rungs, branches, 8c
     "05_damping_contribution.ipynb": (5, ()),                     # maps, difference, speed maps, polar
     "07_hull_diagnosis.ipynb": (4, ("answer", "Table 2 (measured amplitudes)", "false positives")),
-    "08_irregular_seas.ipynb": (10, ("realised Hm0", "max P(>25 deg)/h", "median largest roll", "roll std 3dof / gz")),  # spectrum, trace, 6 maps, PDF, polar
+    "08_irregular_seas.ipynb": (10, ("realised Hm0", "max P(>25 deg)/h", "median largest roll", "roll std 3dof / gz",
+                                "dynamics (3dof-grim / gz)")),  # spectrum, trace, 6 maps, PDF, polar
 }
 
 

@@ -27,7 +27,7 @@ from rollkit.core.units import KNOT_M_S
 from rollkit.hydrodynamics.retardation import RadiationModel
 from rollkit.ship import Ship
 
-__all__ = ["SeaSpec", "compare_rungs", "sea_state", "sea_state_map", "sea_state_polar", "spectrum_for"]
+__all__ = ["GRIM_HULL_RUNGS", "SeaSpec", "compare_rungs", "sea_state", "sea_state_map", "sea_state_polar", "spectrum_for"]
 
 #: spectrum names of :func:`spectrum_for` (anything else is read as a file)
 SPECTRA = ("jonswap", "pierson-moskowitz", "pm", "ittc")
@@ -50,9 +50,18 @@ def spectrum_for(name: str, hs_m: float | None = None, tp_s: float | None = None
     return read_spectrum(name)
 
 
+#: the hull rungs with the pressure in Grim's effective wave instead of the sea (the wave/dynamics separation)
+GRIM_HULL_RUNGS = ("3dof-grim", "6dof-grim")
+
+
 @dataclass(frozen=True)
 class SeaSpec:
-    """What a sea-state run holds fixed besides the sea (the run settings)."""
+    """What a sea-state run holds fixed besides the sea (the run settings).
+
+    ``rung`` is ``gz`` (Grim's effective wave), ``3dof`` or ``6dof`` (the sea at the stations), or
+    ``3dof-grim``/``6dof-grim``: the hull rung with its pressure in Grim's effective wave
+    (:mod:`rollkit.dynamics.grim_forces`), which separates Grim's wave from the gz rung's dynamics.
+    """
 
     rung: str = "gz"
     roll_damping: str = "ikeda"
@@ -73,9 +82,17 @@ def _batch(ship: Ship, spectrum: Spectrum, spec: SeaSpec, seeds: Sequence[int], 
 
     seas = [irregular_sea(spectrum, components=spec.components, seed=s, heading_rad=spec.heading_rad,
                           spreading_s=spec.spreading_s) for s in seeds]
-    ds = simulate_sea(ship, seas, rung=spec.rung, roll_damping=spec.roll_damping, coefficients=spec.coefficients,
+    rung, forces = spec.rung, None
+    if rung in GRIM_HULL_RUNGS:   # the hull rung on Grim's effective wave (rollkit.dynamics.grim_forces)
+        from rollkit.dynamics.grim_forces import grim_forces
+
+        rung = rung.removesuffix("-grim")
+        forces = grim_forces(rung=rung, speed_m_s=spec.speed_m_s)
+    ds = simulate_sea(ship, seas, rung=rung, roll_damping=spec.roll_damping, coefficients=spec.coefficients,
                       speed_m_s=spec.speed_m_s, duration_s=spec.duration_s, dt_s=spec.dt_s, roll0_rad=spec.roll0_rad,
-                      radiation_model=rad)
+                      radiation_model=rad, forces=forces)
+    if forces is not None:
+        ds.attrs["rung"] = f"{rung} on Grim's effective wave"
     t = ds["time"].values
     cap = float(ds.attrs["capsize_angle_rad"])
     return [(t, ds["roll"].values[i], bool(ds["capsized"].values[i]), float(ds["capsize_time"].values[i]), cap,
@@ -290,7 +307,8 @@ def compare_rungs(ship: Ship, spectrum: Spectrum, *, rungs: Sequence[str] = ("gz
                   radiation_model: RadiationModel | None = None) -> xr.Dataset:
     """The same realisations on several rungs: Grim's effective wave (gz) against the sea at the stations.
 
-    Every rung runs :func:`sea_state` with the same seeds and ``spec`` (its rung replaced), in this
+    ``rungs`` may include ``6dof-grim`` (or ``3dof-grim``), the hull rung on Grim's wave
+    (:data:`GRIM_HULL_RUNGS`): gz against it is the dynamics, it against ``6dof`` the wave. Every rung runs :func:`sea_state` with the same seeds and ``spec`` (its rung replaced), in this
     process. Returns ``roll_std``, ``largest_roll`` over ``(rung, realisation)`` and
     ``probability_per_hour`` (with its limits) and ``fraction_exceeding`` over ``(rung, level)``.
     """
