@@ -88,7 +88,9 @@ DEFAULT_DECAY_GLOB = "decay/c11_0kn_run*.csv"
 MAP_LAMBDA_STEPS = (-0.3, -0.15, 0.0, 0.15, 0.3)
 MAP_HEIGHT_FACTORS = (0.5, 0.75, 1.0, 1.25, 1.5)
 #: debounce of the widgets [s]: a burst of changes runs once, for the last
-DEBOUNCE_S = 0.12
+DEBOUNCE_S = 0.08
+#: quiet time [s] before the Floquet point and the map of a setting start (they yield to new runs)
+BACKGROUND_QUIET_S = 0.3
 
 _REPO = Path(__file__).resolve().parents[2]
 
@@ -589,13 +591,16 @@ class Explorer:
             return f"capsized at t = {t:.1f} s (largest roll {r['max_roll_deg']:.1f} deg)"
         if "roll_std_deg" in r:
             return f"roll std {r['roll_std_deg']:.2f} deg, largest {r['max_roll_deg']:.1f} deg (irregular sea)"
+        hull = ""
+        if r.get("rung") != "gz" and r.get("heave_amplitude_m") is not None:
+            hull = f"; heave {r['heave_amplitude_m']:.2f} m, pitch {r['pitch_amplitude_deg']:.2f} deg"
         if not r["settled"]:
-            return f"not settled by t = {float(ds['time'].values[-1]):.0f} s (largest roll {r['max_roll_deg']:.2f} deg)"
+            return (f"not settled by t = {float(ds['time'].values[-1]):.0f} s (largest roll {r['max_roll_deg']:.2f} deg)"
+                    + hull)
         text = f"steady amplitude {r['steady_amplitude_deg']:.2f} deg"
         if r["onset_time_s"] is not None:
             text += f", onset at {r['onset_time_s']:.0f} s"
-        if r.get("rung") != "gz" and r.get("heave_amplitude_m") is not None:
-            text += f"; heave {r['heave_amplitude_m']:.2f} m, pitch {r['pitch_amplitude_deg']:.2f} deg"
+        text += hull
         return text
 
     # ------------------------------------------------------------------ panels' data
@@ -1078,11 +1083,14 @@ def figure_png(fig: "Figure") -> bytes:
 
 @dataclass
 class _Timing:
-    """Wall times of the widget's last redraws [s] (for the tests and the status line)."""
+    """Wall times of the widget's last redraw [s], from the change: ``run_s`` to the run's end (the
+    debounce included), ``total_s`` to the trace and readout shown, ``panels_s`` to the GZ panel
+    shown too; ``draw_s`` the trace's drawing alone; ``history`` (state, total_s) per redraw."""
 
     run_s: float = math.nan
     draw_s: float = math.nan
     total_s: float = math.nan
+    panels_s: float = math.nan
     redraws: int = 0
     history: list = field(default_factory=list)
 
@@ -1291,35 +1299,29 @@ class ExplorerWidget:
             return
         t_run = time.perf_counter()
         result = ex.result(ds)
-        title = _title(state)
-        trace = figure_png(fig_trace(ds, result, title=title))
+        trace = figure_png(fig_trace(ds, result, title=_title(state)))
+        if self.stale(gen):
+            return
+        # the trace and its readout first (the redraw a user waits for), then the GZ panel
+        self.images["trace"].value = trace
+        self.amplitude.value = f"<b>{_esc(ex.readout(ds))}</b>"
+        self.command.value = ex.command_line(state)
+        t_draw = time.perf_counter()
         curves = ex.gz_curves(state)
         key = hash(tuple(np.round(np.concatenate([curves[v].values for v in curves.data_vars]), 9)))
         if key not in self._gz_png:   # the GZ panel changes with the wave and the ship only
             self._gz_png = {key: figure_png(fig_gz(curves))}
-        gz = self._gz_png[key]
         if self.stale(gen):
             return
-        self.images["trace"].value = trace
-        self.images["gz"].value = gz
-        self.amplitude.value = f"<b>{_esc(ex.readout(ds))}</b>"
-        self.command.value = ex.command_line(state)
-        t_draw = time.perf_counter()
+        self.images["gz"].value = self._gz_png[key]
+        t_gz = time.perf_counter()
         self.timing.run_s, self.timing.draw_s = t_run - t0, t_draw - t_run
         self.timing.total_s = t_draw - t0
+        self.timing.panels_s = t_gz - t0
         self.timing.redraws += 1
         self.timing.history.append((state, self.timing.total_s))
-        self.status.value = (f"{state.rung} rung: ran and drew in {self.timing.total_s:.2f} s; all runs are "
-                             "simulations of the reconstructed hull")
-        try:
-            point = ex.floquet_point(state)
-        except ValueError as exc:
-            point = None
-            self.status.value += f" (no Floquet point: {_esc(exc)})"
-        floquet = figure_png(fig_floquet(point))
-        if self.stale(gen):
-            return
-        self.images["floquet"].value = floquet
+        self.status.value = (f"{state.rung} rung: ran and redrew the trace in {self.timing.total_s:.2f} s (GZ panel "
+                             f"{self.timing.panels_s:.2f} s); all runs are simulations of the reconstructed hull")
         self._start_map(gen, state)
 
     def _ready(self, state: ExplorerState) -> bool:
@@ -1332,12 +1334,10 @@ class ExplorerWidget:
 
     # -------------------------------------------------------------- the amplitude map
     def _start_map(self, gen: int, state: ExplorerState) -> None:
-        if not self.map_enabled or state.sea != "regular":
-            self.images["map"].value = figure_png(fig_map(None))
-            return
+        """The slower panels of a run, after its trace: the Floquet point, then the amplitude map (second thread)."""
         self._map_generation = gen
         if self.synchronous:
-            self._fill_map(gen, state)
+            self._background(gen, state)
             return
         with self._cond:
             self._map_request = (gen, state)
@@ -1345,6 +1345,35 @@ class ExplorerWidget:
                 self._map_thread = threading.Thread(target=self._map_loop, name="rollkit-explorer-map", daemon=True)
                 self._map_thread.start()
             self._cond.notify_all()
+
+    def _background(self, gen: int, state: ExplorerState) -> None:
+        # the run thread first: start only once no change has come for a moment (the Floquet point
+        # of a new wave holds the interpreter ~0.7 s, and a redraw should not wait for it)
+        while not self.synchronous and not self.stale(gen):
+            with self._cond:
+                quiet = self._pending is None and self._busy <= 1
+            if quiet:
+                time.sleep(BACKGROUND_QUIET_S)
+                with self._cond:
+                    if self._pending is None and self._busy <= 1:
+                        break
+            else:
+                time.sleep(0.05)
+        if self.stale(gen):
+            return
+        try:
+            point = self.explorer.floquet_point(state)
+        except ValueError as exc:
+            point = None
+            self.status.value += f" (no Floquet point: {_esc(exc)})"
+        floquet = figure_png(fig_floquet(point))
+        if self.stale(gen):
+            return
+        self.images["floquet"].value = floquet
+        if not self.map_enabled or state.sea != "regular":
+            self.images["map"].value = figure_png(fig_map(None))
+            return
+        self._fill_map(gen, state)
 
     def _map_loop(self) -> None:
         while not self._closed:
@@ -1359,7 +1388,7 @@ class ExplorerWidget:
                 self._map_request = None
                 self._busy += 1
             try:
-                self._fill_map(gen, state)
+                self._background(gen, state)
             except Exception as exc:  # noqa: BLE001 - shown, the thread lives on
                 if not self.stale(gen):
                     self.status.value += f" (map: {_esc(exc)})"
