@@ -432,18 +432,21 @@ class HullSimulator:
         """Integrate a batch of runs (initial states, and optionally one wave or damping per run).
 
         The steps run in blocks in the compiled loop (:func:`rollkit.dynamics.hull_loop.hull_block`)
-        when numba is present, :attr:`compiled` is on and the dampers are representable
-        (:meth:`RollDampingBatch.compiled_parameters`); otherwise, and from a step the compiled
-        loop hands back (one that fails a check, so that the error raised is the Python loop's),
-        in the Python loop. The two agree to round-off.
+        when numba is present, :attr:`compiled` is on, the force list is the standard one (plus
+        linear-only models such as CourseKeeping) and the dampers are representable
+        (:meth:`RollDampingBatch.compiled_parameters`) — in regular waves, calm water and irregular
+        seas alike; otherwise, and from a step the compiled loop hands back (one that fails a
+        check, so that the error raised is the Python loop's), in the Python loop. The two agree
+        to round-off.
 
         Parameters
         ----------
         wave : RegularWave or IrregularSea, optional
             The wave of every run (None: calm water), unless ``waves`` gives one per run. An
-            :class:`~rollkit.core.seas.IrregularSea` runs the Python loop with the irregular-sea
-            pressure kernel (:mod:`rollkit.hydrostatics.pressure_sea`) and per-component
-            diffraction; a batch is all seas (of one spectrum) or all regular/calm.
+            :class:`~rollkit.core.seas.IrregularSea` takes the irregular-sea pressure kernel
+            (:mod:`rollkit.hydrostatics.pressure_sea`) on its station wave and per-component
+            diffraction, in the compiled loop as in the Python one; a batch is all seas (of one
+            spectrum) or all regular/calm.
         duration_s : float
             Simulated time [s].
         dt_s : float, optional
@@ -596,19 +599,20 @@ class HullSimulator:
         roll_i = int(np.flatnonzero(act == 3)[0])
         monitor = steps.BlowUpMonitor(nb, act.size, dt, [DOFS6[i] for i in act], self.capsize_angle)
         start, dead_after = 0, None
-        compiled = (self._compiled_loop_arguments(memory, damper, rows, act, BaT, CaT, MinvT, fd_re, fd_im,
-                                                  diffracting, we_run)
-                    if not seas and _forces_are_standard(models) else None)
+        compiled = None
+        if _forces_are_standard(models):   # an irregular sea: no regular-wave diffraction (the sea's per component)
+            compiled = self._compiled_loop_arguments(memory, damper, rows, act, BaT, CaT, MinvT, fd_re, fd_im,
+                                                     diffracting and not seas, we_run, models if seas else None)
         if compiled is not None:   # the same loop in machine code, in blocks (rollkit.dynamics.hull_loop)
             from rollkit.dynamics import hull_loop
 
-            consts, wave_args, params = compiled
+            consts, wave_args, params, sea_args = compiled
             mu_buf, have_prev = np.zeros((nb, 6)), np.zeros(1, np.bool_)
             while start < n_steps:
                 end = min(n_steps, start + _BLOCK_STEPS)
                 reached, status = hull_loop.hull_block(start, end, dt, act, roll_i, qa, va, traj, stride, alive,
                                                        capsized, capsize_t, monitor, consts, wave_args, params,
-                                                       memory, mu_buf, have_prev)
+                                                       memory, mu_buf, have_prev, sea_args)
                 if progress is not None:
                     for step in range(start + (-start) % 100, reached, 100):
                         progress(step, n_steps)
@@ -700,22 +704,37 @@ class HullSimulator:
                                        "heading": [_wave_heading(w) for w in run_waves]})
 
     def _compiled_loop_arguments(self, memory, damper, rows, act, BaT, CaT, MinvT, fd_re, fd_im, diffracting,
-                                 we_run) -> tuple | None:
+                                 we_run, sea_models=None) -> tuple | None:
         """The arguments of :func:`rollkit.dynamics.hull_loop.hull_block` for this run, or None (the Python loop).
 
-        None when :attr:`compiled` is off, numba is absent, a subclass overrides the forces of a
-        stage (:meth:`_hydro`, :meth:`_ramp`, the pressure's ``forces_array``, the memory's
-        ``force``), the pressure kernel is not the lean one
-        (``pressure._FAST``, ``pressure._LEAN``, a hull with a draught), a damper is not
-        representable (:meth:`RollDampingBatch.compiled_parameters`), or the memory needs the
-        displacement at rest (the Python loop raises that error).
+        ``(consts, wave, damping, sea)``; ``sea_models`` (the set-up force list of a batch in
+        irregular seas) gives ``sea`` (:func:`rollkit.dynamics.hull_loop.sea_arguments`), else it
+        is None. None when :attr:`compiled` is off, numba is absent, a subclass overrides the
+        forces of a stage (:meth:`_hydro`, :meth:`_ramp`, the pressure's ``forces_array``, the
+        memory's ``force``, the sea's station wave or forces), the pressure kernel is not the lean
+        one (``pressure._FAST``, ``pressure._LEAN``; for a sea the compiled
+        :func:`~rollkit.hydrostatics.pressure_sea.sea_forces_compiled`; a hull with a draught), a
+        damper is not representable (:meth:`RollDampingBatch.compiled_parameters`), or the memory
+        needs the displacement at rest (the Python loop raises that error).
         """
+        from rollkit.dynamics import forces as _forces
         from rollkit.dynamics import hull_loop
         from rollkit.hydrostatics import pressure as _pr
+        from rollkit.hydrostatics import pressure_sea as _ps
 
-        if not (getattr(self, "compiled", True) and hull_loop.available() and _pr._FAST and _pr._LEAN
-                and self.pressure.draft is not None):
+        if not (getattr(self, "compiled", True) and hull_loop.available() and self.pressure.draft is not None):
             return None
+        if sea_models is None and not (_pr._FAST and _pr._LEAN):
+            return None
+        sea_args = None
+        if sea_models is not None:
+            hfk = next(m for m in sea_models if type(m) is _forces.HydrostaticFroudeKrylov)
+            dif = next(m for m in sea_models if type(m) is _forces.Diffraction)
+            st = getattr(hfk, "_seas", None)
+            if (type(st) is not _forces._SeaStations or not _ps.available() or "wave" in st.__dict__
+                    or "forces" in st.__dict__):
+                return None
+            sea_args = hull_loop.sea_arguments(st, dif)
         if (type(self)._hydro is not HullSimulator._hydro or type(self)._ramp is not HullSimulator._ramp
                 or "_hydro" in self.__dict__ or "_ramp" in self.__dict__
                 or type(self.pressure).forces_array is not HullPressure.forces_array):
@@ -746,7 +765,7 @@ class HullSimulator:
                   float(self.mass * p.g), BaT, CaT, MinvT, np.ascontiguousarray(self.dx_st, dtype=float),
                   np.ascontiguousarray(self.arm_st, dtype=float), float(self.ramp_s), int(flags), p._lean_geom,
                   p._lean_stn, p._lean_cst, _pr._LEAN_TAB)
-        return consts, wave_args, params
+        return consts, wave_args, params, sea_args
 
     def station_keeping(self, added_mass: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Soft linear springs and dampers on surge, sway and yaw, (B, C) 6x6 [SI].

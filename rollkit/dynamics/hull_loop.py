@@ -13,6 +13,14 @@ stiffness and the memory force, then the checks of
 :class:`rollkit.dynamics.steps.BlowUpMonitor` and the capsize freeze — for the steps of one
 block, writing the output buffer every ``stride`` steps.
 
+In an irregular sea (:func:`sea_arguments`, from the run's set-up
+:class:`~rollkit.dynamics.forces.HydrostaticFroudeKrylov` and
+:class:`~rollkit.dynamics.forces.Diffraction`) each stage takes instead the sea's station wave
+from its fixed phasors (:func:`_sea_wave`, as :meth:`rollkit.dynamics.forces._SeaStations.wave`:
+one rotation per component and run) and the multi-exponential kernel
+(:func:`rollkit.hydrostatics.pressure_sea._sea_py`, one thread), and adds the diffraction of every
+component; the rest of the step (memory, damping, checks, capsizes, hand-back) is the same code.
+
 With two or more threads allowed (:func:`threads`: not under pytest-xdist, ``OMP_NUM_THREADS`` and
 ``NUMBA_NUM_THREADS`` not 1) the pressure kernel of each stage may be the threaded one
 (:func:`rollkit.hydrostatics.pressure._lean_par_py`: the (run, station) pairs among the threads,
@@ -34,7 +42,7 @@ import time
 
 import numpy as np
 
-__all__ = ["available", "hull_block", "DONE", "ALL_DEAD", "HANDBACK"]
+__all__ = ["available", "hull_block", "sea_arguments", "DONE", "ALL_DEAD", "HANDBACK"]
 
 #: :func:`hull_block` status: the block's steps were taken; every run is dead after the returned
 #: step count; the step returned was not taken (the Python loop takes it and raises)
@@ -47,13 +55,88 @@ def _ramp(t, ramp_s):  # pragma: no cover - compiled
     return 0.5 * (1.0 - math.cos(math.pi * t / ramp_s))
 
 
-def _accel(t, qs, vs, mu, use_mu, acc, act, w, c, wv, dm):  # pragma: no cover - compiled
+def _sea_wave(surge, sway, yaw, t, r, sw, zeta, zx, cj, dj, pr, pq, ct, dt_, rot_r, rot_i, sc, ss):  # pragma: no cover - compiled
+    """An irregular sea at the stations (:meth:`rollkit.dynamics.forces._SeaStations.wave`): ζ, ζ_X, c, d.
+
+    Per run and component one rotation ``g = e^{i(kc X + ks Y - ω_e t + ε)}`` at the reference
+    point times the fixed station phasors ``e^{i kc x_s}`` (and, in a sea with oblique components,
+    ``e^{i ks (x_s - x_G) ψ}``: one exponential per component at the first station and per distinct
+    station spacing, the next stations by rotations, :func:`sea_arguments`), projected on the basis
+    weights ``a_i W_ij`` (the slopes' times ``-(kc cos ψ + ks sin ψ)``); the sums over the
+    components are accumulated per station (the inner loops run over the stations or the
+    components, independent: no reduction).
+    """
+    kc, ks, we, eps, fre, fim, aw, oblique, arm0, dstep, didx = (sw[2], sw[3], sw[4], sw[5], sw[6], sw[7], sw[8],
+                                                                 sw[9], sw[14], sw[15], sw[16])
+    nb, ns, nj = cj.shape
+    nc = kc.shape[1]
+    nd = dstep.size
+    for b in range(nb):
+        cy = math.cos(yaw[b])
+        sy = math.sin(yaw[b])
+        for j in range(nj):
+            for s in range(ns):
+                ct[j, s] = 0.0
+                dt_[j, s] = 0.0
+        obl = oblique[b]
+        if obl:   # e^{i ks (x_s - x_G) ψ} of every station and component, rotated from station to station
+            for i in range(nc):
+                a = ks[b, i] * yaw[b]
+                rot_r[0, i] = math.cos(arm0 * a)
+                rot_i[0, i] = math.sin(arm0 * a)
+                for k in range(nd):
+                    sc[k, i] = math.cos(dstep[k] * a)
+                    ss[k, i] = math.sin(dstep[k] * a)
+            for s in range(1, ns):
+                k = didx[s]
+                for i in range(nc):
+                    rot_r[s, i] = rot_r[s - 1, i] * sc[k, i] - rot_i[s - 1, i] * ss[k, i]
+                    rot_i[s, i] = rot_r[s - 1, i] * ss[k, i] + rot_i[s - 1, i] * sc[k, i]
+        for i in range(nc):
+            th = kc[b, i] * surge[b] + ks[b, i] * sway[b] - we[b, i] * t + eps[b, i]
+            gr = math.cos(th)
+            gi = math.sin(th)
+            for s in range(ns):
+                pr[s] = fre[b, i, s] * gr - fim[b, i, s] * gi
+                pq[s] = fre[b, i, s] * gi + fim[b, i, s] * gr
+            if obl:
+                for s in range(ns):
+                    x = pr[s]
+                    pr[s] = x * rot_r[s, i] - pq[s] * rot_i[s, i]
+                    pq[s] = x * rot_i[s, i] + pq[s] * rot_r[s, i]
+            sl = -(kc[b, i] * cy + ks[b, i] * sy)
+            for j in range(nj):
+                w = aw[b, i, j]
+                q = sl * w
+                for s in range(ns):
+                    ct[j, s] += pr[s] * w
+                    dt_[j, s] += pq[s] * q
+        for s in range(ns):
+            z = 0.0
+            zs = 0.0
+            for j in range(nj):
+                c = ct[j, s]
+                d = dt_[j, s]
+                if r != 1.0:
+                    c *= r
+                    d *= r
+                cj[b, s, j] = c
+                dj[b, s, j] = d
+                z += c
+                zs += d
+            zeta[b, s] = z
+            zx[b, s] = zs
+
+
+def _accel(t, qs, vs, mu, use_mu, acc, act, w, c, wv, dm, sw):  # pragma: no cover - compiled
     """Accelerations of the active dofs at stage time ``t``; False when the pressure force is not finite."""
-    qf, vf, heave, roll, pitch, surge, sway, yaw, ampt, zeta, zx, out5, F, par, rows, work = w
+    (qf, vf, heave, roll, pitch, surge, sway, yaw, ampt, zeta, zx, out5, F, par, rows, work, cj, dj, pr, pq, ct, dt_,
+     rot_r, rot_i, sc, ss, ds) = w
     (heave_eq, pitch_eq, heel_eq, heel_arm, mg, BaT, CaT, MinvT, dx_st, arm_st, ramp_s, flags, geom, stn, cst,
      tab) = c
     waving, amp, kc, ks, we_w, phase, kvec, diffracting, fd_re, fd_im, we_run = wv
     kind, inertia, nu, alpha, beta, omega, a0, da, n, a_last, offset, flat, last, slope = dm
+    sea, kappa, sea_diff, sfd_re, sfd_im, sfd_we = sw[0], sw[1], sw[10], sw[11], sw[12], sw[13]
     nb = qs.shape[0]
     na = act.size
     for b in range(nb):
@@ -74,7 +157,10 @@ def _accel(t, qs, vs, mu, use_mu, acc, act, w, c, wv, dm):  # pragma: no cover -
         for b in range(nb):
             ampt[b] = amp[b] * r
         _ship_wave(surge, sway, yaw, dx_st, arm_st, t, ampt, kc, ks, we_w, phase, zeta, zx)
-    if par:   # the (run, station) pairs among threads; the same numbers as _lean, bit for bit
+    if sea:   # an irregular sea: its station wave and the multi-exponential kernel
+        _sea_wave(surge, sway, yaw, t, r, sw, zeta, zx, cj, dj, pr, pq, ct, dt_, rot_r, rot_i, sc, ss)
+        total = _sea(geom, stn, cst, tab, heave, roll, pitch, zeta, zx, kappa, cj, dj, out5)
+    elif par:   # the (run, station) pairs among threads; the same numbers as _lean, bit for bit
         total = _lean_par(geom, stn, cst, tab, heave, roll, pitch, zeta, zx, kvec, flags, out5, rows, work)
     else:
         total = _lean(geom, stn, cst, tab, heave, roll, pitch, zeta, zx, kvec, flags, out5)
@@ -91,9 +177,19 @@ def _accel(t, qs, vs, mu, use_mu, acc, act, w, c, wv, dm):  # pragma: no cover -
             F[3] += heel_arm * math.cos(roll[b]) * out5[1, b]
         if diffracting:
             cw = math.cos(we_run[b] * t)
-            sw = math.sin(we_run[b] * t)
+            sn = math.sin(we_run[b] * t)
             for i in range(6):
-                F[i] += r * (fd_re[b, i] * cw + fd_im[b, i] * sw)
+                F[i] += r * (fd_re[b, i] * cw + fd_im[b, i] * sn)
+        if sea_diff:   # per component: Re(F_i e^{-i ω_e,i t}), summed
+            for i in range(6):
+                ds[i] = 0.0
+            for m in range(sfd_we.shape[1]):
+                cm = math.cos(sfd_we[b, m] * t)
+                sm = math.sin(sfd_we[b, m] * t)
+                for i in range(6):
+                    ds[i] += sfd_re[b, m, i] * cm + sfd_im[b, m, i] * sm
+            for i in range(6):
+                F[i] += r * ds[i]
         F[3] -= _damping(b, qf[b, 3] - heel_eq, vf[b, 3], kind, inertia, nu, alpha, beta, omega, a0, da, n,
                          a_last, offset, flat, last, slope)
         for j in range(na):
@@ -117,12 +213,16 @@ def _accel(t, qs, vs, mu, use_mu, acc, act, w, c, wv, dm):  # pragma: no cover -
 
 def _block_py(s0, s1, dt, act, roll_i, qa, va, traj, stride, alive, capsized, capsize_t, mon_d, mon_count,
               saw_steps, saw_floor, capsize, c, wv, dm, use_mem, buf, ptr, cols, w2, uses_disp, mu_prev,
-              have_prev, par):  # pragma: no cover - compiled
+              have_prev, sw, par):  # pragma: no cover - compiled
     nb, na = qa.shape
     ns = c[8].size
+    nsc, nj, nsd = sw[8].shape[1], sw[8].shape[2], sw[15].size   # the sea's components, basis exponentials, spacings
+    nss = ns if sw[0] else 1
     w = (np.zeros((nb, 6)), np.zeros((nb, 6)), np.empty(nb), np.empty(nb), np.empty(nb), np.empty(nb),
          np.empty(nb), np.empty(nb), np.empty(nb), np.zeros((nb, ns)), np.zeros((nb, ns)), np.empty((5, nb)),
-         np.empty(6 + na), par, np.empty((nb, 7)), np.empty((nb * ns, 5)))
+         np.empty(6 + na), par, np.empty((nb, 7)), np.empty((nb * ns, 5)), np.zeros((nb, nss, nj)),
+         np.zeros((nb, nss, nj)), np.empty(nss), np.empty(nss), np.empty((nj, nss)), np.empty((nj, nss)),
+         np.empty((nss, nsc)), np.empty((nss, nsc)), np.empty((nsd, nsc)), np.empty((nsd, nsc)), np.empty(6))
     n = buf.shape[0] // 2
     nc = cols.size
     mu = np.zeros((nb, 6))
@@ -182,25 +282,25 @@ def _block_py(s0, s1, dt, act, roll_i, qa, va, traj, stride, alive, capsized, ca
                     d = mu[b, i] - mu_prev[b, i] if have_prev[0] else 0.0
                     mu_h[b, i] = mu[b, i] + 0.5 * d
                     mu_e[b, i] = mu[b, i] + d
-        ok = _accel(t, qa, va, mu, use_mem, a1, act, w, c, wv, dm)
+        ok = _accel(t, qa, va, mu, use_mem, a1, act, w, c, wv, dm, sw)
         if ok:
             for b in range(nb):
                 for j in range(na):
                     x2[b, j] = qa[b, j] + h2 * va[b, j]
                     v2[b, j] = va[b, j] + h2 * a1[b, j]
-            ok = _accel(t + h2, x2, v2, mu_h, use_mem, a2, act, w, c, wv, dm)
+            ok = _accel(t + h2, x2, v2, mu_h, use_mem, a2, act, w, c, wv, dm, sw)
         if ok:
             for b in range(nb):
                 for j in range(na):
                     x3[b, j] = qa[b, j] + h2 * v2[b, j]
                     v3[b, j] = va[b, j] + h2 * a2[b, j]
-            ok = _accel(t + h2, x3, v3, mu_h, use_mem, a3, act, w, c, wv, dm)
+            ok = _accel(t + h2, x3, v3, mu_h, use_mem, a3, act, w, c, wv, dm, sw)
         if ok:
             for b in range(nb):
                 for j in range(na):
                     x4[b, j] = qa[b, j] + dt * v3[b, j]
                     v4[b, j] = va[b, j] + dt * a3[b, j]
-            ok = _accel(t + dt, x4, v4, mu_e, use_mem, a4, act, w, c, wv, dm)
+            ok = _accel(t + dt, x4, v4, mu_e, use_mem, a4, act, w, c, wv, dm, sw)
         any_new = False
         if ok:
             for b in range(nb):
@@ -286,17 +386,20 @@ def _compile():
     except ImportError:
         return None
     from rollkit.dynamics import gz_loop
-    from rollkit.hydrostatics import pressure
+    from rollkit.hydrostatics import pressure, pressure_sea
 
-    if pressure._lean is None or pressure._lean_par is None or pressure._ship_wave is None or not gz_loop.available():
+    if (pressure._lean is None or pressure._lean_par is None or pressure._ship_wave is None or not gz_loop.available()
+            or pressure_sea._SEA is None):
         return None
     g = globals()
     g["_lean"] = pressure._lean
     g["_lean_par"] = pressure._lean_par
     g["_ship_wave"] = pressure._ship_wave
+    g["_sea"] = pressure_sea._SEA
     g["_damping"] = gz_loop._damping
     jit = numba.njit(cache=True, nogil=True)
     g["_ramp"] = jit(_ramp)
+    g["_sea_wave"] = jit(_sea_wave)
     g["_accel"] = jit(_accel)
     return jit(_block_py)
 
@@ -326,8 +429,22 @@ _TIMES: dict[int, list] = {}
 STEPS_RUN = {"threaded": 0, "one_thread": 0}
 
 
+_LAUNCHED = []
+
+
 def _run(args: tuple, s0: int, s1: int, par: bool) -> tuple[int, int, float]:
-    """:func:`_block_py` on steps ``s0 .. s1 - 1``: (step, status, wall seconds per step taken)."""
+    """:func:`_block_py` on steps ``s0 .. s1 - 1``: (step, status, wall seconds per step taken).
+
+    The first call launches numba's threading layer (``numba.get_num_threads()``) whatever the
+    kernel: the block's machine code holds the threaded kernel's calls into it, and a block loaded
+    from numba's cache in a process where it was never launched has them unresolved (a call to
+    address 0 as soon as the code runs, seen on the irregular-sea path, which asks no thread count).
+    """
+    if not _LAUNCHED:
+        import numba
+
+        numba.get_num_threads()
+        _LAUNCHED.append(True)
     t0 = time.perf_counter()
     step, status = _BLOCK(s0, s1, *args, par)
     STEPS_RUN["threaded" if par else "one_thread"] += step - s0
@@ -401,10 +518,58 @@ def available() -> bool:
     return _BLOCK is not None
 
 
+def sea_arguments(stations, diffraction) -> tuple:
+    """:func:`hull_block`'s ``sea`` for a batch in irregular seas, from the set-up force models.
+
+    ``stations`` is the :class:`rollkit.dynamics.forces._SeaStations` of the run's
+    :class:`~rollkit.dynamics.forces.HydrostaticFroudeKrylov` (basis, weights, fixed station
+    phasors), ``diffraction`` the run's :class:`~rollkit.dynamics.forces.Diffraction` (set up).
+    Seas of fewer components than the largest are padded with components of zero amplitude.
+    Returns ``(True, κ, kc, ks, ω_e, ε, Re e^{i kc x_s}, Im e^{i kc x_s}, a W, oblique,
+    diffracting, Re F_D, Im F_D, ω_e of F_D, x_0 - x_G, spacings, spacing index)``: the per-run
+    arrays (batch, components[, stations or ...]); the distinct station spacings and the index of
+    each station's spacing from the one before (the yaw's phasors are rotated station to station
+    by them).
+    """
+    st = stations
+    nb, ns, nj = st.nb, st.ns, st.j
+    nc = max(s.n_components for s in st.seas)
+    kc, ks, we, eps = (np.zeros((nb, nc)) for _ in range(4))
+    fre, fim = np.zeros((nb, nc, ns)), np.zeros((nb, nc, ns))
+    aw = np.zeros((nb, nc, nj))
+    for b, sea in enumerate(st.seas):
+        n = sea.n_components
+        kc[b, :n] = np.broadcast_to(st._kc[b], (n,))
+        ks[b, :n] = np.broadcast_to(st._ks[b], (n,))
+        we[b, :n] = st._we[b]
+        eps[b, :n] = sea.phase_rad
+        fre[b, :n] = st._fixed[b].real.T
+        fim[b, :n] = st._fixed[b].imag.T
+        aw[b, :n] = st._aw[b]
+    oblique = np.array(st._oblique, np.bool_)
+    arm = np.asarray(st.sim.arm_st, float)
+    spacing = np.diff(arm)
+    steps, idx = np.unique(spacing, return_inverse=True)
+    dstep = steps if steps.size else np.zeros(1)
+    didx = np.zeros(ns, np.int64)
+    didx[1:] = idx
+    dif = diffraction
+    return (True, np.ascontiguousarray(st.kappa, dtype=float), kc, ks, we, eps, fre, fim, aw, oblique,
+            bool(dif.active), np.ascontiguousarray(dif.fd.real), np.ascontiguousarray(dif.fd.imag),
+            np.ascontiguousarray(dif.we, dtype=float), float(arm[0]), dstep, didx)
+
+
+def _no_sea(nb: int) -> tuple:
+    """:func:`hull_block`'s ``sea`` for regular waves and calm water (nothing: one-element arrays)."""
+    z2, z3 = np.zeros((nb, 1)), np.zeros((nb, 1, 1))
+    return (False, np.zeros(1), z2, z2, z2, z2, z3, z3, z3, np.zeros(nb, np.bool_), False, np.zeros((nb, 1, 6)),
+            np.zeros((nb, 1, 6)), z2, 0.0, np.zeros(1), np.zeros(1, np.int64))
+
+
 def hull_block(s0: int, s1: int, dt: float, act: np.ndarray, roll_i: int, qa: np.ndarray, va: np.ndarray,
                traj: np.ndarray, stride: int, alive: np.ndarray, capsized: np.ndarray, capsize_t: np.ndarray,
                monitor, consts: tuple, wave: tuple, damping: dict, memory, mu_prev: np.ndarray,
-               have_prev: np.ndarray) -> tuple[int, int]:
+               have_prev: np.ndarray, sea: tuple | None = None) -> tuple[int, int]:
     """Take steps ``s0 .. s1 - 1`` of :meth:`HullSimulator.simulate`'s loop in machine code, in place.
 
     ``qa, va`` (batch, n_active) are the states at step ``s0`` and are left at the returned
@@ -417,6 +582,11 @@ def hull_block(s0: int, s1: int, dt: float, act: np.ndarray, roll_i: int, qa: np
     fd_im, omega_e per run)`` and ``damping`` :meth:`RollDampingBatch.compiled_parameters`. The
     pressure kernel runs on :func:`threads` threads when that pays (module docstring); the results
     are the same bits either way.
+
+    ``sea`` (an irregular sea, :func:`sea_arguments`; ``wave`` then calm and without diffraction)
+    replaces the lean kernel by :func:`rollkit.hydrostatics.pressure_sea.sea_forces_compiled`'s on
+    the sea's station wave (:meth:`rollkit.dynamics.forces._SeaStations.wave`) and adds the
+    per-component diffraction (:class:`rollkit.dynamics.forces.Diffraction`); one thread.
 
     Returns
     -------
@@ -443,8 +613,12 @@ def hull_block(s0: int, s1: int, dt: float, act: np.ndarray, roll_i: int, qa: np
         monitor._count = np.ascontiguousarray(monitor._count, dtype=np.int64)
     args = (float(dt), act, int(roll_i), qa, va, traj, int(stride), alive, capsized, capsize_t, monitor._d,
             monitor._count, int(steps.SAWTOOTH_STEPS), float(steps.SAWTOOTH_FLOOR), float(monitor.capsize_rad),
-            consts, wave, dm, memory is not None, buf, ptr, cols, w2, bool(uses), mu_prev, have_prev)
-    step, status = _blocks(args, int(s0), int(s1), qa.shape[0])
+            consts, wave, dm, memory is not None, buf, ptr, cols, w2, bool(uses), mu_prev, have_prev,
+            sea if sea is not None else _no_sea(qa.shape[0]))
+    if sea is not None:   # the sea kernel is serial
+        step, status, _ = _run(args, int(s0), int(s1), False)
+    else:
+        step, status = _blocks(args, int(s0), int(s1), qa.shape[0])
     if memory is not None:
         memory._p = int(ptr[0])
     return int(step), int(status)
