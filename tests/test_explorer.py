@@ -24,6 +24,8 @@ CASES = {
                                   damping="ikeda", duration_s=400.0),
     "following seas at rest, decay": dict(wave_height_m=6.0, lambda_over_lpp=1.0, heading_deg=0.0, speed_kn=0.0,
                                           damping="decay", duration_s=1500.0),
+    "head seas 5 kn, blended": dict(wave_height_m=6.0, lambda_over_lpp=1.0, heading_deg=180.0, speed_kn=5.0,
+                                    damping="blended", duration_s=400.0),
     "kxx 9.8 m, head seas 5 kn, ikeda": dict(wave_height_m=6.0, lambda_over_lpp=1.0, heading_deg=180.0, speed_kn=5.0,
                                              damping="ikeda", kxx_m=9.8, duration_s=600.0),
 }
@@ -94,6 +96,20 @@ def test_steady_amplitude_matches_rollkit_simulate(explorer, tmp_path, case) -> 
     assert abs(ours["onset_time_s"] - theirs["onset_time_s"]) <= 5.0, (ours, theirs)
     # the text the widget shows is the command line's rounding of the same number
     assert f"{theirs['steady_amplitude_deg']:.2f} deg" in explorer.readout(explorer.run(state))
+
+
+@pytest.mark.slow
+def test_irregular_sea_matches_rollkit_simulate(explorer, tmp_path) -> None:
+    state = explorer.state.replace(sea="jonswap", hs_m=8.0, tp_s=12.0, seed=3, duration_s=900.0, heading_deg=0.0,
+                                   speed_kn=0.0)
+    ds = explorer.run(state)
+    ours = explorer.result(ds)
+    theirs = _cli(explorer.command_line(state), tmp_path)
+    assert theirs["sea"]["seed"] == 3 and theirs["sea"]["components"] == 200
+    assert ours["roll_std_deg"] == pytest.approx(theirs["roll_std_deg"], abs=1e-6)
+    assert ours["max_roll_deg"] == pytest.approx(theirs["max_roll_deg"], abs=1e-6)
+    assert theirs["roll_std_deg"] > 0.1   # the sea rolls the ship: a meaningful comparison
+    assert "irregular sea" in explorer.readout(ds)
 
 
 def test_a_ship_with_another_kxx_is_the_ship_file_rollkit_reads(explorer, tmp_path) -> None:

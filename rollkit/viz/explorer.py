@@ -257,8 +257,9 @@ def _g(value: float) -> str:
 class Explorer:
     """The explorer's controller: runs an :class:`ExplorerState` through the library (module docstring).
 
-    Safe to call from several threads (the widgets' run and map threads): the caches are
-    guarded by one lock, the runs share nothing mutable.
+    Called from two threads by the widgets (the run and the background thread): the caches are
+    guarded by one lock; a cached simulator is shared, but every run passes its own damping to
+    it (nothing of a run is stored on the simulator), and its GZ tables are only added to.
 
     Parameters
     ----------
@@ -559,7 +560,8 @@ class Explorer:
 
         Regular waves: :func:`rollkit.dynamics.result.summary` (``steady_amplitude_deg``,
         ``onset_time_s``, ``settled``, ``capsized``, ...; None where undefined) plus
-        ``max_roll_deg``. Irregular seas: ``roll_std_deg``, ``max_roll_deg``, ``capsized``.
+        ``max_roll_deg``. Irregular seas: ``roll_std_deg``, ``max_roll_deg``, ``capsized``
+        (:func:`rollkit.analysis.roll_statistics.roll_statistics`, as ``rollkit simulate --sea``).
         """
         deg = 180.0 / math.pi
         run = ds.isel(run=0)
@@ -572,10 +574,17 @@ class Explorer:
             a = out["steady_amplitude_deg"]
             if out["settled"] and a is not None and math.radians(a) <= 1e-3:
                 out["phase_deg"] = None   # decayed to rest: the phase is noise (as the command line)
-        else:
+        else:   # an irregular sea: the statistics rollkit simulate --sea prints
+            from rollkit.analysis.roll_statistics import roll_statistics
+
+            st = roll_statistics(run["time"].values, roll, capsized=capsized,
+                                 capsize_time_s=float(run["capsize_time"]),
+                                 capsize_angle_rad=float(ds.attrs.get("capsize_angle_rad", math.radians(80.0))))
             out = {"rung": ds.attrs.get("rung"), "damping": ds.attrs.get("damping"), "capsized": capsized,
-                   "roll_std_deg": float(np.std(roll)) * deg, "steady_amplitude_deg": None, "settled": False,
-                   "onset_time_s": None}
+                   "roll_std_deg": st["std_rad"] * deg, "max_roll_deg": st["max_rad"] * deg,
+                   "steady_amplitude_deg": None, "settled": False, "onset_time_s": None,
+                   "natural_roll_period_s": ds.attrs.get("natural_roll_period_s")}
+            return out
         n_end = roll.size
         if capsized:
             n_end = min(roll.size, max(2, int(np.searchsorted(run["time"].values, float(run["capsize_time"]))) + 1))
@@ -1098,12 +1107,15 @@ class _Timing:
 class ExplorerWidget:
     """The widgets of :func:`parametric_roll_explorer` (display it; ``.widget`` is the ipywidgets box).
 
-    Every control changes :attr:`explorer`'s state; a change is debounced (:data:`DEBOUNCE_S`)
-    and runs in a worker thread, a newer change making the running one stale (a generation
-    counter: a stale 3dof/6dof run is aborted from its progress callback, a stale result is
-    dropped). The four panels are PNG images redrawn together; the amplitude map is filled
-    cell by cell in a second thread and restarts on every change. ``synchronous=True`` runs
-    every change in the calling thread (tests, headless runs).
+    Every control makes a new :class:`ExplorerState` (:meth:`state_from_controls`); a change is
+    debounced (:data:`DEBOUNCE_S`) and runs in a worker thread, a newer change making the running
+    one stale (a generation counter: a stale 3dof/6dof run is aborted from its progress callback by
+    :class:`Cancelled`, a stale result is dropped). The panels are PNG images (``Image`` widgets):
+    the trace and the readout first, the GZ panel next, then — in a second thread, once no change
+    has come for :data:`BACKGROUND_QUIET_S` — the Floquet point and the amplitude map, filled cell
+    by cell and restarted on every change. Every widget carries a CSS class ``rollkit-<name>``
+    (``rollkit-height``, ``rollkit-rung``, ``rollkit-trace``, ``rollkit-amplitude``, ...).
+    ``synchronous=True`` runs every change in the calling thread (tests, headless runs).
     """
 
     def __init__(self, explorer: Explorer, *, synchronous: bool = False, map_enabled: bool = True) -> None:
@@ -1114,7 +1126,6 @@ class ExplorerWidget:
         self.map_enabled = bool(map_enabled)
         self.timing = _Timing()
         self._generation = 0
-        self._map_generation = 0
         self._cond = threading.Condition()
         self._pending: tuple[int, ExplorerState, float] | None = None
         self._worker: threading.Thread | None = None
@@ -1140,9 +1151,10 @@ class ExplorerWidget:
             "lambda_over_lpp": cls(w.FloatSlider(value=s.lambda_over_lpp if s.lambda_over_lpp is not None else 1.0,
                                                  min=0.4, max=2.0, step=0.05, description="λ/Lpp [-]", **slider),
                                    "lambda"),
-            "heading_deg": cls(w.Dropdown(options=[(f"{k} ({v:g}°)", v) for k, v in HEADINGS.items()],
-                                          value=s.heading_deg if s.heading_deg in HEADINGS.values() else 180.0,
-                                          description="heading", **_small()), "heading"),
+            "heading_deg": cls(w.Dropdown(options=[(f"{k} ({v:g}°)", v) for k, v in HEADINGS.items()]
+                                          + ([] if s.heading_deg in HEADINGS.values() else
+                                             [(f"given ({s.heading_deg:g}°)", s.heading_deg)]),
+                                          value=s.heading_deg, description="heading", **_small()), "heading"),
             "speed_kn": cls(w.FloatSlider(value=s.speed_kn, min=0.0, max=20.0, step=0.5, description="speed [kn]",
                                           **slider), "speed"),
             "kg_m": cls(w.BoundedFloatText(value=s.kg_m or kg0, min=0.5 * kg0, max=1.5 * kg0, step=0.05,
@@ -1335,7 +1347,6 @@ class ExplorerWidget:
     # -------------------------------------------------------------- the amplitude map
     def _start_map(self, gen: int, state: ExplorerState) -> None:
         """The slower panels of a run, after its trace: the Floquet point, then the amplitude map (second thread)."""
-        self._map_generation = gen
         if self.synchronous:
             self._background(gen, state)
             return
