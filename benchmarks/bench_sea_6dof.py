@@ -3,12 +3,18 @@
 The C11 (``data/c11/ship.json``), JONSWAP Hs 8 m, Tp 13 s, 200 components, following seas,
 0 kn, memory radiation, the default step, one run; ``SIM_S`` seconds timed after a warm-up (JIT
 compilation and the diffraction grid of the sea built), scaled to 10 800 s (the cost per
-step is constant). Run with ``NUMBA_NUM_THREADS=1`` for the one-core figure (the irregular-sea
-kernel is serial anyway). ``value`` is the 3-hour estimate [s].
+step is constant). The compiled block loop (:func:`rollkit.dynamics.hull_loop.hull_block` with
+the sea's station wave and the irregular-sea kernel) is timed, and in the same run the Python
+step loop (``HullSimulator.compiled = False``) on the same sea for the ratio (the machine may be
+loaded: the 1-minute load average is reported, the two timings interleaved as
+compiled, Python, compiled and the faster compiled one kept). Run with ``NUMBA_NUM_THREADS=1``
+for the one-core figure (the irregular-sea kernel is serial anyway). ``value`` is the 3-hour
+estimate of the compiled loop [s].
 """
 
 from __future__ import annotations
 
+import os
 import time
 from pathlib import Path
 
@@ -18,24 +24,41 @@ TARGET_S = 60.0
 
 
 def run() -> dict:
-    """Time the 6dof rung in an irregular sea (module docstring)."""
+    """Time the 6dof rung in an irregular sea, compiled and Python loops (module docstring)."""
     from rollkit.core.seas import irregular_sea
     from rollkit.core.spectra import jonswap
+    from rollkit.dynamics import hull_loop
     from rollkit.dynamics.hull import HullSimulator
     from rollkit.ship import load_ship
 
     sim = HullSimulator(load_ship(C11), "6dof")
     sea = irregular_sea(jonswap(8.0, 13.0), components=200, seed=1)
     t0 = time.perf_counter()
-    sim.simulate(sea, duration_s=20.0, analyse=False)
+    for compiled in (True, False):
+        sim.compiled = compiled
+        sim.simulate(sea, duration_s=20.0, analyse=False)
     warm = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    ds = sim.simulate(sea, duration_s=SIM_S, analyse=False)
-    took = time.perf_counter() - t0
-    est = took * 10800.0 / SIM_S
+    took = {True: [], False: []}
+    load = []
+    steps0 = sum(hull_loop.STEPS_RUN.values())
+    for compiled in (True, False, True):
+        sim.compiled = compiled
+        load.append(os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan"))
+        t0 = time.perf_counter()
+        ds = sim.simulate(sea, duration_s=SIM_S, analyse=False)
+        took[compiled].append(time.perf_counter() - t0)
+    sim.compiled = True
+    compiled_ran = sum(hull_loop.STEPS_RUN.values()) > steps0
+    fast, slow = min(took[True]), took[False][0]
+    est = fast * 10800.0 / SIM_S
+    est_py = slow * 10800.0 / SIM_S
+    loop = "compiled block loop" if compiled_ran else "Python step loop (numba absent)"
     return {"name": "sea_6dof_3h", "value": est, "unit": "s", "target": TARGET_S, "passed": bool(est <= TARGET_S),
-            "details": f"{SIM_S:.0f} s simulated in {took:.2f} s (dt {ds.attrs['dt_s']:.3f} s, Python step loop, "
-                       f"irregular-sea kernel with 4 exponentials); warm-up with the diffraction grid {warm:.1f} s"}
+            "details": f"{SIM_S:.0f} s simulated in {fast:.2f} s (dt {ds.attrs['dt_s']:.3f} s, {loop}, irregular-sea "
+                       f"kernel with 4 exponentials); the Python step loop in the same run {slow:.2f} s (3 h "
+                       f"{est_py:.1f} s, {slow / fast:.2f}x); 1-min load average {max(load):.2f} on "
+                       f"{os.cpu_count()} cores, NUMBA_NUM_THREADS={os.environ.get('NUMBA_NUM_THREADS', 'unset')}; "
+                       f"warm-up with the diffraction grid {warm:.1f} s"}
 
 
 if __name__ == "__main__":  # pragma: no cover
