@@ -48,9 +48,11 @@ import json
 import math
 import os
 import shlex
+import shutil
 import tempfile
 import threading
 import time
+import weakref
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -280,7 +282,8 @@ class Explorer:
         self._simulators: dict[tuple, Any] = {}
         self._decay: dict[tuple, dict] = {}
         self._floquet: dict[tuple, dict] = {}
-        self._work = Path(tempfile.mkdtemp(prefix="rollkit-explorer-"))
+        self._work = Path(tempfile.mkdtemp(prefix="rollkit-explorer-"))   # ship files of changed KG/k_xx
+        weakref.finalize(self, shutil.rmtree, self._work, True)
         #: the last run of :meth:`run` (state, Dataset), what :meth:`save` writes by default
         self.last: tuple[ExplorerState, xr.Dataset] | None = None
 
@@ -1178,7 +1181,7 @@ class ExplorerWidget:
         for name, c in self.controls.items():
             c.observe(self._on_change, names="value")
         self.status = cls(w.HTML(value="", layout=w.Layout(width="100%")), "status")
-        self.amplitude = cls(w.HTML(value=""), "amplitude")
+        self.amplitude = cls(w.HTML(value="", layout=w.Layout(width="70%")), "amplitude")
         self.progress = cls(w.FloatProgress(value=0.0, min=0.0, max=1.0, description="run",
                                             layout=w.Layout(width="340px", visibility="hidden")), "progress")
         self.command = cls(w.Textarea(value="", disabled=True, layout=w.Layout(width="100%", height="64px")),
@@ -1310,6 +1313,7 @@ class ExplorerWidget:
         if self.stale(gen):
             return
         t_run = time.perf_counter()
+        ex.state = state   # the controller follows the controls (command_line(), save())
         result = ex.result(ds)
         trace = figure_png(fig_trace(ds, result, title=_title(state)))
         if self.stale(gen):
