@@ -232,9 +232,10 @@ def test_sea_arguments_match_the_python_station_wave(c11, rads):
     q = np.zeros((2, 6))
     q[:, 0], q[:, 1], q[:, 5] = [1.5, -3.0], [-0.7, 2.0], [0.04, -0.02]
     nb, ns, nj, nc, nd = 2, st.ns, st.j, sw[2].shape[1], sw[15].size
+    ob = (np.empty(nc), np.empty(nc), np.empty(nc), np.empty(nc), np.empty((nd, nc)), np.empty((nd, nc)), np.empty(nc),
+          np.empty(nc), np.empty((nj, nc)))
     ws = [np.zeros((nb, ns)), np.zeros((nb, ns)), np.zeros((nb, ns, nj)), np.zeros((nb, ns, nj)), np.empty(ns),
-          np.empty(ns), np.empty((nj, ns)), np.empty((nj, ns)), np.empty((ns, nc)), np.empty((ns, nc)),
-          np.empty((nd, nc)), np.empty((nd, nc))]
+          np.empty(ns), np.empty((nj, ns)), np.empty((nj, ns)), ob]
     st.ramp = lambda t: 0.6
     ref = st.wave(q, 37.0)
     if hull_loop._BLOCK is not None:

@@ -55,62 +55,91 @@ def _ramp(t, ramp_s):  # pragma: no cover - compiled
     return 0.5 * (1.0 - math.cos(math.pi * t / ramp_s))
 
 
-def _sea_wave(surge, sway, yaw, t, r, sw, zeta, zx, cj, dj, pr, pq, ct, dt_, rot_r, rot_i, sc, ss):  # pragma: no cover - compiled
+def _sea_wave(surge, sway, yaw, t, r, sw, zeta, zx, cj, dj, pr, pq, ct, dt_, ob):  # pragma: no cover - compiled
     """An irregular sea at the stations (:meth:`rollkit.dynamics.forces._SeaStations.wave`): ζ, ζ_X, c, d.
 
     Per run and component one rotation ``g = e^{i(kc X + ks Y - ω_e t + ε)}`` at the reference
-    point times the fixed station phasors ``e^{i kc x_s}`` (and, in a sea with oblique components,
-    ``e^{i ks (x_s - x_G) ψ}``: one exponential per component at the first station and per distinct
-    station spacing, the next stations by rotations, :func:`sea_arguments`), projected on the basis
-    weights ``a_i W_ij`` (the slopes' times ``-(kc cos ψ + ks sin ψ)``); the sums over the
-    components are accumulated per station (the inner loops run over the stations or the
-    components, independent: no reduction).
+    point times the fixed station phasors ``e^{i kc x_s}``, projected on the basis weights
+    ``a_i W_ij`` (the slopes' times ``-(kc cos ψ + ks sin ψ)``): the sums over the components
+    accumulated per station (inner loops over the stations, independent). A run in a sea with
+    oblique components has its phasors turned by ``e^{i ks (x_s - x_G) ψ}`` as well: one
+    exponential per component at the first station and per distinct station spacing
+    (:func:`sea_arguments`), the next stations by rotations; there the loops run station by
+    station, the sums over the components in four partial sums.
     """
     kc, ks, we, eps, fre, fim, aw, oblique, arm0, dstep, didx = (sw[2], sw[3], sw[4], sw[5], sw[6], sw[7], sw[8],
                                                                  sw[9], sw[14], sw[15], sw[16])
+    fre_s, fim_s, awt = sw[17], sw[18], sw[19]
+    gar, gai, rr, ri, sc, ss, par, pai, sawt = ob
     nb, ns, nj = cj.shape
     nc = kc.shape[1]
     nd = dstep.size
+    n4 = nc - nc % 4
     for b in range(nb):
         cy = math.cos(yaw[b])
         sy = math.sin(yaw[b])
-        for j in range(nj):
-            for s in range(ns):
-                ct[j, s] = 0.0
-                dt_[j, s] = 0.0
-        obl = oblique[b]
-        if obl:   # e^{i ks (x_s - x_G) ψ} of every station and component, rotated from station to station
+        if oblique[b]:
             for i in range(nc):
+                th = kc[b, i] * surge[b] + ks[b, i] * sway[b] - we[b, i] * t + eps[b, i]
+                gar[i] = math.cos(th)
+                gai[i] = math.sin(th)
                 a = ks[b, i] * yaw[b]
-                rot_r[0, i] = math.cos(arm0 * a)
-                rot_i[0, i] = math.sin(arm0 * a)
+                rr[i] = math.cos(arm0 * a)
+                ri[i] = math.sin(arm0 * a)
                 for k in range(nd):
                     sc[k, i] = math.cos(dstep[k] * a)
                     ss[k, i] = math.sin(dstep[k] * a)
-            for s in range(1, ns):
-                k = didx[s]
-                for i in range(nc):
-                    rot_r[s, i] = rot_r[s - 1, i] * sc[k, i] - rot_i[s - 1, i] * ss[k, i]
-                    rot_i[s, i] = rot_r[s - 1, i] * ss[k, i] + rot_i[s - 1, i] * sc[k, i]
-        for i in range(nc):
-            th = kc[b, i] * surge[b] + ks[b, i] * sway[b] - we[b, i] * t + eps[b, i]
-            gr = math.cos(th)
-            gi = math.sin(th)
+                sl = -(kc[b, i] * cy + ks[b, i] * sy)
+                for j in range(nj):
+                    sawt[j, i] = sl * awt[b, j, i]
             for s in range(ns):
-                pr[s] = fre[b, i, s] * gr - fim[b, i, s] * gi
-                pq[s] = fre[b, i, s] * gi + fim[b, i, s] * gr
-            if obl:
-                for s in range(ns):
-                    x = pr[s]
-                    pr[s] = x * rot_r[s, i] - pq[s] * rot_i[s, i]
-                    pq[s] = x * rot_i[s, i] + pq[s] * rot_r[s, i]
-            sl = -(kc[b, i] * cy + ks[b, i] * sy)
+                if s > 0:   # e^{i ks (x_s - x_G) ψ} from the station before
+                    k = didx[s]
+                    for i in range(nc):
+                        x = rr[i]
+                        rr[i] = x * sc[k, i] - ri[i] * ss[k, i]
+                        ri[i] = x * ss[k, i] + ri[i] * sc[k, i]
+                for i in range(nc):
+                    x = fre_s[b, s, i] * gar[i] - fim_s[b, s, i] * gai[i]
+                    y = fre_s[b, s, i] * gai[i] + fim_s[b, s, i] * gar[i]
+                    par[i] = x * rr[i] - y * ri[i]
+                    pai[i] = x * ri[i] + y * rr[i]
+                for j in range(nj):
+                    c0 = c1 = c2 = c3 = 0.0
+                    d0 = d1 = d2 = d3 = 0.0
+                    for i in range(0, n4, 4):
+                        c0 += par[i] * awt[b, j, i]
+                        c1 += par[i + 1] * awt[b, j, i + 1]
+                        c2 += par[i + 2] * awt[b, j, i + 2]
+                        c3 += par[i + 3] * awt[b, j, i + 3]
+                        d0 += pai[i] * sawt[j, i]
+                        d1 += pai[i + 1] * sawt[j, i + 1]
+                        d2 += pai[i + 2] * sawt[j, i + 2]
+                        d3 += pai[i + 3] * sawt[j, i + 3]
+                    for i in range(n4, nc):
+                        c0 += par[i] * awt[b, j, i]
+                        d0 += pai[i] * sawt[j, i]
+                    ct[j, s] = (c0 + c1) + (c2 + c3)
+                    dt_[j, s] = (d0 + d1) + (d2 + d3)
+        else:
             for j in range(nj):
-                w = aw[b, i, j]
-                q = sl * w
                 for s in range(ns):
-                    ct[j, s] += pr[s] * w
-                    dt_[j, s] += pq[s] * q
+                    ct[j, s] = 0.0
+                    dt_[j, s] = 0.0
+            for i in range(nc):
+                th = kc[b, i] * surge[b] + ks[b, i] * sway[b] - we[b, i] * t + eps[b, i]
+                gr = math.cos(th)
+                gi = math.sin(th)
+                for s in range(ns):
+                    pr[s] = fre[b, i, s] * gr - fim[b, i, s] * gi
+                    pq[s] = fre[b, i, s] * gi + fim[b, i, s] * gr
+                sl = -(kc[b, i] * cy + ks[b, i] * sy)
+                for j in range(nj):
+                    w = aw[b, i, j]
+                    q = sl * w
+                    for s in range(ns):
+                        ct[j, s] += pr[s] * w
+                        dt_[j, s] += pq[s] * q
         for s in range(ns):
             z = 0.0
             zs = 0.0
@@ -130,8 +159,7 @@ def _sea_wave(surge, sway, yaw, t, r, sw, zeta, zx, cj, dj, pr, pq, ct, dt_, rot
 
 def _accel(t, qs, vs, mu, use_mu, acc, act, w, c, wv, dm, sw):  # pragma: no cover - compiled
     """Accelerations of the active dofs at stage time ``t``; False when the pressure force is not finite."""
-    (qf, vf, heave, roll, pitch, surge, sway, yaw, ampt, zeta, zx, out5, F, par, rows, work, cj, dj, pr, pq, ct, dt_,
-     rot_r, rot_i, sc, ss, ds) = w
+    qf, vf, heave, roll, pitch, surge, sway, yaw, ampt, zeta, zx, out5, F, par, rows, work, cj, dj, pr, pq, ct, dt_, ob, ds = w
     (heave_eq, pitch_eq, heel_eq, heel_arm, mg, BaT, CaT, MinvT, dx_st, arm_st, ramp_s, flags, geom, stn, cst,
      tab) = c
     waving, amp, kc, ks, we_w, phase, kvec, diffracting, fd_re, fd_im, we_run = wv
@@ -158,7 +186,7 @@ def _accel(t, qs, vs, mu, use_mu, acc, act, w, c, wv, dm, sw):  # pragma: no cov
             ampt[b] = amp[b] * r
         _ship_wave(surge, sway, yaw, dx_st, arm_st, t, ampt, kc, ks, we_w, phase, zeta, zx)
     if sea:   # an irregular sea: its station wave and the multi-exponential kernel
-        _sea_wave(surge, sway, yaw, t, r, sw, zeta, zx, cj, dj, pr, pq, ct, dt_, rot_r, rot_i, sc, ss)
+        _sea_wave(surge, sway, yaw, t, r, sw, zeta, zx, cj, dj, pr, pq, ct, dt_, ob)
         total = _sea(geom, stn, cst, tab, heave, roll, pitch, zeta, zx, kappa, cj, dj, out5)
     elif par:   # the (run, station) pairs among threads; the same numbers as _lean, bit for bit
         total = _lean_par(geom, stn, cst, tab, heave, roll, pitch, zeta, zx, kvec, flags, out5, rows, work)
@@ -222,7 +250,8 @@ def _block_py(s0, s1, dt, act, roll_i, qa, va, traj, stride, alive, capsized, ca
          np.empty(nb), np.empty(nb), np.empty(nb), np.zeros((nb, ns)), np.zeros((nb, ns)), np.empty((5, nb)),
          np.empty(6 + na), par, np.empty((nb, 7)), np.empty((nb * ns, 5)), np.zeros((nb, nss, nj)),
          np.zeros((nb, nss, nj)), np.empty(nss), np.empty(nss), np.empty((nj, nss)), np.empty((nj, nss)),
-         np.empty((nss, nsc)), np.empty((nss, nsc)), np.empty((nsd, nsc)), np.empty((nsd, nsc)), np.empty(6))
+         (np.empty(nsc), np.empty(nsc), np.empty(nsc), np.empty(nsc), np.empty((nsd, nsc)), np.empty((nsd, nsc)),
+          np.empty(nsc), np.empty(nsc), np.empty((nj, nsc))), np.empty(6))
     n = buf.shape[0] // 2
     nc = cols.size
     mu = np.zeros((nb, 6))
@@ -526,7 +555,8 @@ def sea_arguments(stations, diffraction) -> tuple:
     phasors), ``diffraction`` the run's :class:`~rollkit.dynamics.forces.Diffraction` (set up).
     Seas of fewer components than the largest are padded with components of zero amplitude.
     Returns ``(True, κ, kc, ks, ω_e, ε, Re e^{i kc x_s}, Im e^{i kc x_s}, a W, oblique,
-    diffracting, Re F_D, Im F_D, ω_e of F_D, x_0 - x_G, spacings, spacing index)``: the per-run
+    diffracting, Re F_D, Im F_D, ω_e of F_D, x_0 - x_G, spacings, spacing index, the station
+    phasors' real and imaginary parts and the weights transposed)``: the per-run
     arrays (batch, components[, stations or ...]); the distinct station spacings and the index of
     each station's spacing from the one before (the yaw's phasors are rotated station to station
     by them).
@@ -556,14 +586,16 @@ def sea_arguments(stations, diffraction) -> tuple:
     dif = diffraction
     return (True, np.ascontiguousarray(st.kappa, dtype=float), kc, ks, we, eps, fre, fim, aw, oblique,
             bool(dif.active), np.ascontiguousarray(dif.fd.real), np.ascontiguousarray(dif.fd.imag),
-            np.ascontiguousarray(dif.we, dtype=float), float(arm[0]), dstep, didx)
+            np.ascontiguousarray(dif.we, dtype=float), float(arm[0]), dstep, didx,
+            np.ascontiguousarray(fre.transpose(0, 2, 1)), np.ascontiguousarray(fim.transpose(0, 2, 1)),
+            np.ascontiguousarray(aw.transpose(0, 2, 1)))
 
 
 def _no_sea(nb: int) -> tuple:
     """:func:`hull_block`'s ``sea`` for regular waves and calm water (nothing: one-element arrays)."""
     z2, z3 = np.zeros((nb, 1)), np.zeros((nb, 1, 1))
     return (False, np.zeros(1), z2, z2, z2, z2, z3, z3, z3, np.zeros(nb, np.bool_), False, np.zeros((nb, 1, 6)),
-            np.zeros((nb, 1, 6)), z2, 0.0, np.zeros(1), np.zeros(1, np.int64))
+            np.zeros((nb, 1, 6)), z2, 0.0, np.zeros(1), np.zeros(1, np.int64), z3, z3, z3)
 
 
 def hull_block(s0: int, s1: int, dt: float, act: np.ndarray, roll_i: int, qa: np.ndarray, va: np.ndarray,
