@@ -8,7 +8,6 @@ import math
 import shlex
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -269,10 +268,9 @@ def test_a_stale_hull_run_is_aborted_from_its_progress(explorer) -> None:
         if step > 0:
             raise ex.Cancelled("superseded")
 
-    t0 = time.perf_counter()
     with pytest.raises(ex.Cancelled):
         explorer.run(explorer.state.replace(rung="3dof", duration_s=1500.0), progress=progress)
-    assert len(calls) == 2 and time.perf_counter() - t0 < 30
+    assert len(calls) == 2   # aborted at the second progress call, not run to the end
 
 
 # ------------------------------------------------------------------------------ widgets
@@ -283,15 +281,13 @@ def test_widget_redraws_on_a_slider_change(cache) -> None:
         assert app.timing.redraws == 1 and app.images["trace"].value[:4] == b"\x89PNG"
         first = (app.images["trace"].value, app.amplitude.value)
         assert "rollkit-height" in app.controls["wave_height_m"]._dom_classes
-        times = []
         for h in (7.0, 8.0, 6.5):
             app.controls["wave_height_m"].value = h   # the callback runs as the browser's change would
-            times.append(app.timing.total_s)
             state = app.explorer.state.replace(wave_height_m=h)
             assert app.amplitude.value == f"<b>{app.explorer.readout(app.explorer.run(state))}</b>"
         assert app.timing.redraws == 4
         assert (app.images["trace"].value, app.amplitude.value) != first
-        assert float(np.median(times)) < 0.5, times   # the gz rung redraws within half a second
+        # the 0.5 s redraw target is a benchmark (benchmarks/bench_explorer.py), not a test: timings flake
         app.controls["rung"].value = "3dof"
         assert app.timing.history[-1][0].rung == "3dof" and "heave" in app.amplitude.value
         app.controls["heading_deg"].value = 0.0

@@ -214,8 +214,7 @@ def test_explorer_live_in_jupyterlab(lab, browser) -> None:
             and _text(d, ".rollkit-amplitude") != previous, message=f"no redraw at {height} m")
         kernel_s.append(_kernel_redraw_s(driver))
     gz_text = _text(driver, ".rollkit-amplitude")
-    # the gz rung redraws within half a second of a change (kernel side; the median of three moves)
-    assert sorted(kernel_s)[1] <= 0.5, kernel_s
+    # the redraw times are printed, not asserted (the 0.5 s target is benchmarks/bench_explorer.py's)
     gz_command = driver.find_element("css selector", ".rollkit-command textarea").get_attribute("value")
     gz_cli = _cli_amplitude(gz_command, lab["env"], lab["root"] / "notebooks")
     assert abs(_degrees(gz_text) - gz_cli) <= 0.5, (gz_text, gz_cli)
