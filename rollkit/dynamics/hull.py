@@ -726,7 +726,6 @@ class HullSimulator:
             return None
         if sea_models is None and not (_pr._FAST and _pr._LEAN):
             return None
-        sea_args = None
         if sea_models is not None:
             hfk = next(m for m in sea_models if type(m) is _forces.HydrostaticFroudeKrylov)
             dif = next(m for m in sea_models if type(m) is _forces.Diffraction)
@@ -734,7 +733,6 @@ class HullSimulator:
             if (type(st) is not _forces._SeaStations or not _ps.available() or "wave" in st.__dict__
                     or "forces" in st.__dict__):
                 return None
-            sea_args = hull_loop.sea_arguments(st, dif)
         if (type(self)._hydro is not HullSimulator._hydro or type(self)._ramp is not HullSimulator._ramp
                 or "_hydro" in self.__dict__ or "_ramp" in self.__dict__
                 or type(self.pressure).forces_array is not HullPressure.forces_array):
@@ -765,6 +763,7 @@ class HullSimulator:
                   float(self.mass * p.g), BaT, CaT, MinvT, np.ascontiguousarray(self.dx_st, dtype=float),
                   np.ascontiguousarray(self.arm_st, dtype=float), float(self.ramp_s), int(flags), p._lean_geom,
                   p._lean_stn, p._lean_cst, _pr._LEAN_TAB)
+        sea_args = hull_loop.sea_arguments(st, dif) if sea_models is not None else None
         return consts, wave_args, params, sea_args
 
     def station_keeping(self, added_mass: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
