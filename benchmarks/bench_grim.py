@@ -4,11 +4,9 @@
   seas, 0 kn, 3 hours (10 800 s), Ikeda-free (radiation only) — once with the GZ tables cold
   (built for the run) and, best of ``REPEAT``, warm (the tables of a sea state are shared by
   its realisations).
-* 6dof: the same ship in the regular wave H 8 m, λ = Lpp for ``SIX_S`` seconds, memory
-  radiation, compiled loop; its cost per simulated second times 10 800 s is the 3-hour
-  figure. The 6dof rung does not take an irregular sea yet: a regular wave is its cheapest
-  case (an irregular sea adds the components' evaluation at every station), so the ratio is
-  a lower bound.
+* 6dof: the same ship in the same sea (its compiled loop, memory radiation) for ``SIX_S``
+  seconds; its cost per simulated second times 10 800 s is the 3-hour figure
+  (``bench_sea_6dof`` times the full 3 hours).
 
 ``value`` is (6dof seconds for 3 h) / (Grim warm seconds for 3 h), target 100.
 """
@@ -31,7 +29,7 @@ def run() -> dict:
     from rollkit.core.seas import irregular_sea
     from rollkit.core.spectra import jonswap
     from rollkit.dynamics.grim import GrimSimulator
-    from rollkit.dynamics.hull import GZSimulator, HullSimulator, RegularWave
+    from rollkit.dynamics.hull import GZSimulator, HullSimulator
     from rollkit.ship import load_ship
 
     ship = load_ship(C11)
@@ -49,15 +47,14 @@ def run() -> dict:
         t0 = time.perf_counter()
         r = grim.run(sea, duration_s=DURATION_S)
         warm.append(time.perf_counter() - t0)
-    wave = RegularWave(8.0, float(ship.lpp_m))
-    six.simulate(wave, duration_s=20.0, analyse=False)
+    six.simulate(sea, duration_s=20.0, analyse=False)      # JIT and the sea's diffraction grid
     t0 = time.perf_counter()
-    six.simulate(wave, duration_s=SIX_S, analyse=False)
+    six.simulate(sea, duration_s=SIX_S, analyse=False)
     six_3h = (time.perf_counter() - t0) * DURATION_S / SIX_S
     ratio = six_3h / min(warm)
     return {"name": "grim_vs_6dof", "value": ratio, "unit": "x", "target": 100.0, "passed": bool(ratio >= 100.0),
             "details": f"Grim 3 h, 200 components: {min(warm):.2f} s warm, {cold:.2f} s with its GZ tables "
-                       f"({r.amplitude_top_m:.1f} m top amplitude); 6dof regular wave {six_3h:.1f} s for 3 h "
+                       f"({r.amplitude_top_m:.1f} m top amplitude); 6dof in the same sea {six_3h:.1f} s for 3 h "
                        f"(from {SIX_S:.0f} s); largest roll {np.degrees(np.abs(r.roll).max()):.1f} deg"}
 
 

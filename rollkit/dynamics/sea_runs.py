@@ -4,8 +4,8 @@
 Rungs: ``gz`` through Grim's effective wave (:class:`rollkit.dynamics.grim.GrimSimulator`);
 ``3dof`` and ``6dof`` with the sea itself at the stations
 (:class:`rollkit.dynamics.hull.HullSimulator` and its force models: the irregular-sea pressure
-kernel of :mod:`rollkit.hydrostatics.pressure_sea`, per-component diffraction; the Python step
-loop, some 50x slower than Grim's wave). Under way the 6dof rung has by default
+kernel of :mod:`rollkit.hydrostatics.pressure_sea`, per-component diffraction; the compiled loop
+for the standard force list, some 500x slower than Grim's wave). Under way the 6dof rung has by default
 :class:`rollkit.dynamics.forces.CourseKeeping` (a yaw autopilot, 30 s;
 :func:`rollkit.dynamics.forces.default_forces`): without it the C11 loses its course at 10 kn
 within minutes (directional instability of the bare hull).
