@@ -118,6 +118,12 @@ class IrregularSea:
             raise ValueError("IrregularSea amplitudes must be >= 0 and frequencies > 0")
 
     # ------------------------------------------------------------------ per component
+    def components(self):
+        """The components (:class:`rollkit.core.wave_protocol.WaveComponents`: the wave protocol)."""
+        from rollkit.core.wave_protocol import WaveComponents
+
+        return WaveComponents(self.amplitude_m, self.omega_rad_s, self.heading_rad, self.phase_rad, self.g)
+
     @property
     def n_components(self) -> int:
         return int(self.amplitude_m.size)

@@ -70,6 +70,7 @@ import xarray as xr
 from rollkit import RollkitWarning
 from rollkit.core.odeint import rk4_step
 from rollkit.core.units import annotate
+from rollkit.core.wave_protocol import ComponentWave, WaveComponents
 from rollkit.dynamics import gz_loop, steps
 from rollkit.hydrodynamics.retardation import RadiationMemory, RadiationModel
 from rollkit.hydrostatics.pressure import HullPressure, ship_station_wave, station_wave
@@ -102,8 +103,12 @@ _BLOCK_STEPS = 200
 
 
 @dataclass(frozen=True)
-class RegularWave:
+class RegularWave(ComponentWave):
     """A regular deep-water Airy wave (:mod:`rollkit.core.waves` conventions).
+
+    A :class:`rollkit.core.wave_protocol.Wave` of one component: :meth:`components`, and the
+    fields (``elevation``, ``slope``, ``pressure_head``) of
+    :class:`~rollkit.core.wave_protocol.ComponentWave`.
 
     Attributes
     ----------
@@ -158,6 +163,11 @@ class RegularWave:
     def encounter_frequency(self, speed_m_s: float) -> float:
         """``ω_e = ω - k U cos β`` [rad/s] (may be negative: the pattern moves aft)."""
         return self.omega - self.k * speed_m_s * math.cos(self.heading_rad)
+
+    def components(self) -> WaveComponents:
+        """The one Airy component (the wave protocol, :mod:`rollkit.core.wave_protocol`)."""
+        return WaveComponents(np.array([self.amplitude_m]), np.array([self.omega]), np.array([self.heading_rad]),
+                              np.array([self.phase_rad]), self.g)
 
 
 def default_dt_s(natural_roll_period_s: float, encounter_period_s: float | None = None) -> float:
@@ -441,8 +451,10 @@ class HullSimulator:
 
         Parameters
         ----------
-        wave : RegularWave or IrregularSea, optional
-            The wave of every run (None: calm water), unless ``waves`` gives one per run. An
+        wave : RegularWave, IrregularSea or Wave, optional
+            The wave of every run (None: calm water), unless ``waves`` gives one per run; another
+            :class:`rollkit.core.wave_protocol.Wave` (a class of one's own) runs as the irregular
+            sea of its components (:func:`~rollkit.core.wave_protocol.as_sea`). An
             :class:`~rollkit.core.seas.IrregularSea` takes the irregular-sea pressure kernel
             (:mod:`rollkit.hydrostatics.pressure_sea`) on its station wave and per-component
             diffraction, in the compiled loop as in the Python one; a batch is all seas (of one
@@ -457,7 +469,7 @@ class HullSimulator:
             Initial displacements from the calm equilibrium (released at rest); arrays make a batch.
         roll_damping : sequence of ViscousRollDamping, optional
             One per run (default: the simulator's for all).
-        waves : sequence of RegularWave, IrregularSea or None, optional
+        waves : sequence of RegularWave, IrregularSea, Wave or None, optional
             One wave per run (same speed).
         sample_dt_s : float, optional
             Output sampling [s] (default: every step up to 0.25 s).
@@ -489,12 +501,18 @@ class HullSimulator:
         if np.any(np.abs(r0) >= self.capsize_angle):
             raise ValueError(f"roll0 must be below the capsize angle {math.degrees(self.capsize_angle):g} deg")
         run_waves = list(waves) if waves is not None else [wave] * nb
+        from rollkit.core.seas import IrregularSea
+        from rollkit.core.wave_protocol import as_sea
+
+        # a wave of one's own (rollkit.core.wave_protocol.Wave) runs as the irregular sea of its components
+        run_waves = [w if w is None or isinstance(w, (RegularWave, IrregularSea))
+                     else as_sea(w, where=f"waves[{i}]" if waves is not None else "wave")
+                     for i, w in enumerate(run_waves)]
         dampers = list(roll_damping) if roll_damping is not None else [self.roll_damping] * nb
         if len(run_waves) != nb or len(dampers) != nb:
             raise ValueError(f"waves and roll_damping must have one entry per run ({nb})")
         if not (math.isfinite(duration_s) and duration_s > 0):
             raise ValueError(f"duration must be > 0 [s], got {duration_s:g}")
-        from rollkit.core.seas import IrregularSea
         from rollkit.dynamics import forces as _forces
 
         natural = self.natural_frequencies()
