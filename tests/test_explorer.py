@@ -27,6 +27,8 @@ CASES = {
                                     damping="blended", duration_s=400.0),
     "kxx 9.8 m, head seas 5 kn, ikeda": dict(wave_height_m=6.0, lambda_over_lpp=1.0, heading_deg=180.0, speed_kn=5.0,
                                              damping="ikeda", kxx_m=9.8, duration_s=600.0),
+    "head seas 5 kn, ikeda x 0.5": dict(wave_height_m=6.0, lambda_over_lpp=1.0, heading_deg=180.0, speed_kn=5.0,
+                                        damping="ikeda", damping_scale=0.5, duration_s=400.0),
 }
 
 
@@ -66,9 +68,11 @@ def test_command_line_of_the_default_state(explorer) -> None:
     assert "\n" not in explorer.command_line()   # nothing the command cannot express
 
 
-def test_command_line_says_what_it_cannot_express(explorer) -> None:
-    scaled = explorer.command_line(explorer.state.replace(damping_scale=1.5))
-    assert scaled.splitlines()[1].startswith("# not expressible on the command line: damping_scale = 1.5")
+def test_command_line_of_a_scale_and_what_it_cannot_express(explorer) -> None:
+    scaled = shlex.split(explorer.command_line(explorer.state.replace(damping_scale=1.5)))
+    assert scaled[scaled.index("--damping-scale") + 1] == "1.5"
+    # no viscous damping to scale: the command leaves the flag out (the CLI refuses it with none)
+    assert "--damping-scale" not in explorer.command_line(explorer.state.replace(damping="none", damping_scale=1.5))
     kg = explorer.command_line(explorer.state.replace(kg_m=15.0))
     first, note = kg.splitlines()
     assert "--ship explorer_ship.json" in first and "kg_m = 15" in note and "write_ship" in note

@@ -41,7 +41,6 @@ Conventions: SI and radians throughout; the only degrees are the transcription's
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -54,8 +53,7 @@ from rollkit.analysis.branches import (BRANCH_ATOL_RAD, BRANCH_RTOL, COMPARISON_
                                        envelope_decaying)
 from rollkit.core.signals import steady_state
 from rollkit.core.units import variables
-from rollkit.damping.models import IkedaDamping, TabulatedDamping
-from rollkit.damping.roll import ViscousRollDamping
+from rollkit.damping.roll import ViscousRollDamping, scale_damping
 from rollkit.dynamics.hull import RUNGS, GZSimulator, HullSimulator, RegularWave, default_dt_s
 from rollkit.dynamics.ladder import response_frequency, roll_damping_for
 from rollkit.hydrodynamics.retardation import RadiationModel
@@ -193,44 +191,6 @@ def decay_coefficients(fit: Any) -> dict[str, float]:
         raise TypeError(f"decay_coefficients: expected a DecayFit (with .damping.coef and .omega0), "
                         f"got {type(fit).__name__}") from error
     return {**{k: float(v) for k, v in dict(coef).items()}, "omega": float(omega0)}
-
-
-def scale_damping(damping: ViscousRollDamping, scale: float) -> ViscousRollDamping:
-    """A copy of a viscous roll damping with its moment multiplied by ``scale``.
-
-    Polynomial: ``ν, α, β`` times ``scale``; Ikeda: its ``B44`` table times ``scale``; a
-    tabulated ``ν_e(A)``: the table times ``scale``; ``none`` stays ``none``.
-
-    Parameters
-    ----------
-    damping : ViscousRollDamping
-    scale : float
-        Factor >= 0 [-].
-
-    Returns
-    -------
-    ViscousRollDamping
-        The label says the factor.
-    """
-    s = float(scale)
-    if not (math.isfinite(s) and s >= 0):
-        raise ValueError(f"scale_damping: scale must be a finite number >= 0, got {scale!r}")
-    if not isinstance(damping, ViscousRollDamping):
-        raise TypeError(f"scale_damping: expected a ViscousRollDamping, got {type(damping).__name__}")
-    label = f"{damping.label} x {s:g}"
-    if damping.kind == "none" or s == 1.0:
-        return damping
-    if damping.kind == "polynomial":
-        return dataclasses.replace(damping, nu=s * damping.nu, alpha=s * damping.alpha, beta=s * damping.beta,
-                                   label=label)
-    table = damping.ikeda
-    if isinstance(table, IkedaDamping):
-        scaled = IkedaDamping(table.amplitude, table.omega, s * table.b44, table.inertia_kg_m2, table.frequency)
-    elif isinstance(table, TabulatedDamping):
-        scaled = TabulatedDamping(table.amplitude, s * table.table)
-    else:
-        raise TypeError(f"scale_damping: cannot scale a {damping.kind!r} damping holding {type(table).__name__}")
-    return dataclasses.replace(damping, ikeda=scaled, label=label)
 
 
 def score_amplitudes(amplitude: np.ndarray, measured: np.ndarray, *, capsized: np.ndarray | None = None,

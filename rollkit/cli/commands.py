@@ -280,7 +280,7 @@ def ship_memory_estimate(duration_s: float, dt_s: float | None = None) -> tuple[
 #: Options of the Mathieu rung and of the hull rungs (each refused on the other's path).
 _MATHIEU_ONLY = ("wave_amplitude_m", "encounter_period_s")
 _SHIP_ONLY = ("rung", "radiation", "roll_damping", "wave_height_m", "wave_length_m", "wave_period_s",
-              "heading_deg", "speed_kn", "dt_s", "heave0_m", "pitch0_deg", "decay_radiation")
+              "heading_deg", "speed_kn", "dt_s", "heave0_m", "pitch0_deg", "decay_radiation", "damping_scale")
 _DAMPING_NAMES = ("none", "ikeda", "blended", "decay")
 #: Version of the on-disk cache layout (bump to invalidate every cached file).
 
@@ -571,6 +571,16 @@ def _damping_choice(args: argparse.Namespace) -> tuple[str, dict | None]:
             if getattr(args, dest, default) != default:
                 raise ValueError(f"{_flag(dest)}: applies to the decay records (--roll-damping decay --decay REC.csv "
                                  "...); without them it does nothing")
+    scale = getattr(args, "damping_scale", None)
+    if scale is not None:
+        if not (math.isfinite(scale) and scale >= 0):
+            raise ValueError(f"--damping-scale {scale:g}: expected a finite factor >= 0")
+        if kind == "none":
+            raise ValueError("--damping-scale: scales the viscous roll damping; with --roll-damping none it does "
+                             "nothing")
+        if kind == "blended" and scale != 1.0:
+            raise ValueError(f"--damping-scale {scale:g}: blended damping iterates Ikeda's damping to the simulated "
+                             "amplitude and takes no scale (use --roll-damping ikeda --damping-scale)")
     if getattr(args, "decay_radiation", None) is not None and kind not in ("decay", "coefficients"):
         raise ValueError(f"--decay-radiation: applies to decay or coefficient-file damping (--roll-damping decay "
                          f"or FILE.json), which measure the total damping; with --roll-damping {damping_arg} it does "
@@ -655,7 +665,8 @@ def _simulate_ship(args: argparse.Namespace) -> int:
                                wave=wave, speed_m_s=speed, duration_s=args.duration_s, dt_s=args.dt_s,
                                roll0_rad=math.radians(args.roll0_deg), heave0_m=args.heave0_m or 0.0,
                                pitch0_rad=math.radians(args.pitch0_deg or 0.0), radiation_model=rad, progress=bar,
-                               decay_radiation=args.decay_radiation or "rung", forces=forces)
+                               decay_radiation=args.decay_radiation or "rung", forces=forces,
+                               damping_scale=args.damping_scale if args.damping_scale is not None else 1.0)
     except (StepTooLarge, NumericalBlowUp) as exc:
         raise ValueError(_step_flag_message(exc)) from None
     finally:
@@ -684,6 +695,7 @@ def _simulate_ship(args: argparse.Namespace) -> int:
                                                                   if wave.encounter_frequency(speed) else None)},
         "speed_kn": speed_kn, "duration_s": float(args.duration_s), "dt_s": float(ds.attrs["dt_s"]),
         "forces": None if forces is None else force_spec(forces),
+        "damping_scale": args.damping_scale if args.damping_scale is not None else 1.0,
         "max_roll_deg": float(abs(roll[:n_end]).max()) * deg,
         "final_amplitude_deg": (0.5 * float(quarter.max() - quarter.min()) * deg
                                 if not result["settled"] and not result["capsized"] and quarter.size else None),
@@ -700,6 +712,7 @@ def _simulate_ship(args: argparse.Namespace) -> int:
                 "heading_deg": 0.0 if wave is None else math.degrees(wave.heading_rad),
                 "speed_kn": speed_kn, "duration_s": float(args.duration_s), "dt_s": result["dt_s"],
                 "roll0_deg": args.roll0_deg, "heave0_m": args.heave0_m or 0.0, "pitch0_deg": args.pitch0_deg or 0.0,
+                "damping_scale": args.damping_scale if args.damping_scale is not None else 1.0,
                 "capsized": int(result["capsized"]), "rollkit_version": rollkit.__version__}
         if forces is not None:
             meta["forces"] = json.dumps(force_spec(forces))
@@ -1145,6 +1158,10 @@ def build_parser() -> argparse.ArgumentParser:
                           "\"beta\"} in the decay fit's symbols, a key left out is 0")
     sim.add_argument("--decay", nargs="+", default=[], metavar="REC.csv",
                      help="decay records (--roll-damping decay; --model: when omega0 or damping come from them)")
+    sim.add_argument("--damping-scale", type=float, default=None, metavar="FACTOR",
+                     help="multiply the viscous roll damping's moment (beyond radiation: of a decay fit or a file of the "
+                          "total, what remains after the rung's own radiation) by FACTOR (>= 0; default 1; not with "
+                          "none or blended)")
     sim.add_argument("--decay-radiation", choices=["rung", "strip"], default=None,
                      help="decay/FILE.json damping less what the rung gives by itself: its own free decay "
                           "(rung, default) or strip theory's B44 at the decay frequency (strip)")

@@ -104,6 +104,11 @@ def _coefficients(args: argparse.Namespace) -> tuple[str, dict | None]:
     elif getattr(args, "decay", None):
         raise ValueError(f"--decay: the decay records are used only with --roll-damping decay "
                          f"(got --roll-damping {args.roll_damping})")
+    scale = getattr(args, "damping_scale", None)
+    if scale is not None and not (math.isfinite(scale) and scale >= 0):
+        raise ValueError(f"--damping-scale {scale:g}: expected a finite factor >= 0")
+    if scale is not None and kind == "none":
+        raise ValueError("--damping-scale: scales the viscous roll damping; with --roll-damping none it does nothing")
     return kind, coefficients
 
 
@@ -193,7 +198,8 @@ def simulate_sea_command(args: argparse.Namespace) -> int:
     ds = simulate_sea(ship, [sea], rung=args.rung, roll_damping=kind, coefficients=coefficients, speed_m_s=speed,
                       duration_s=args.duration_s, dt_s=args.dt_s, roll0_rad=math.radians(roll0), radiation_model=rad,
                       decay_radiation=getattr(args, "decay_radiation", None) or "rung",
-                      radiation=radiation, forces=forces)
+                      radiation=radiation, forces=forces,
+                      damping_scale=args.damping_scale if args.damping_scale is not None else 1.0)
     t_sim = time.perf_counter() - t_sim
     if "wave" not in ds:   # gz: the elevation at midship in the ship's frame, sampled with the roll
         wave = sea.phasor_sums(ds["time"].values, sea.amplitude_m, 0.0, 0.0, speed)[0].real
@@ -218,6 +224,7 @@ def simulate_sea_command(args: argparse.Namespace) -> int:
         "capsized": bool(run["capsized"]), "capsize_time_s": float(run["capsize_time"]) if bool(run["capsized"]) else None,
         "grim_clipped_fraction": float(ds.attrs["grim_clipped_fraction"]) if "grim_clipped_fraction" in ds.attrs else None,
         "forces": None if forces is None else force_spec(forces),
+        "damping_scale": args.damping_scale if args.damping_scale is not None else 1.0,
         "data": "synthetic sea (a seeded realisation of the spectrum) on the ship file's hull",
         "wall_s": time.perf_counter() - start, "simulation_wall_s": t_sim,
     }
@@ -232,6 +239,7 @@ def simulate_sea_command(args: argparse.Namespace) -> int:
                 **{f"sea_{k}": v for k, v in spectrum.parameters.items()}, "sea_components": comps, "sea_seed": seed,
                 "heading_deg": math.degrees(heading), "speed_kn": args.speed_kn or 0.0,
                 "duration_s": float(args.duration_s), "dt_s": float(ds.attrs["dt_s"]), "roll0_deg": roll0,
+                "damping_scale": args.damping_scale if args.damping_scale is not None else 1.0,
                 "capsized": int(result["capsized"]), "rollkit_version": rollkit.__version__}
         if forces is not None:
             meta["forces"] = json.dumps(force_spec(forces))

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 import warnings
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -35,7 +36,7 @@ import numpy as np
 from rollkit import RollkitWarning
 
 __all__ = ["RollDampingBatch", "ViscousRollDamping", "coefficient_roll_damping", "ikeda_roll_damping",
-           "roll_inertia", "table_roll_damping"]
+           "roll_inertia", "scale_damping", "table_roll_damping"]
 
 
 @dataclass(frozen=True)
@@ -351,3 +352,43 @@ else:
     #: :func:`table_nu_py` compiled (numba), callable from other compiled loops
     table_nu = _numba.njit(cache=True, nogil=True)(table_nu_py)
     _tab_moment = _numba.njit(cache=True, nogil=True)(_tab_moment_py)
+
+
+def scale_damping(damping: ViscousRollDamping, scale: float) -> ViscousRollDamping:
+    """A copy of a viscous roll damping with its moment multiplied by ``scale``.
+
+    Polynomial: ``ν, α, β`` times ``scale``; Ikeda: its ``B44`` table times ``scale``; a
+    tabulated ``ν_e(A)``: the table times ``scale``; ``none`` stays ``none``.
+
+    Parameters
+    ----------
+    damping : ViscousRollDamping
+    scale : float
+        Factor >= 0 [-].
+
+    Returns
+    -------
+    ViscousRollDamping
+        The label says the factor.
+    """
+    s = float(scale)
+    if not (math.isfinite(s) and s >= 0):
+        raise ValueError(f"scale_damping: scale must be a finite number >= 0, got {scale!r}")
+    if not isinstance(damping, ViscousRollDamping):
+        raise TypeError(f"scale_damping: expected a ViscousRollDamping, got {type(damping).__name__}")
+    label = f"{damping.label} x {s:g}"
+    if damping.kind == "none" or s == 1.0:
+        return damping
+    if damping.kind == "polynomial":
+        return dataclasses.replace(damping, nu=s * damping.nu, alpha=s * damping.alpha, beta=s * damping.beta,
+                                   label=label)
+    from rollkit.damping.models import IkedaDamping, TabulatedDamping
+
+    table = damping.ikeda
+    if isinstance(table, IkedaDamping):
+        scaled = IkedaDamping(table.amplitude, table.omega, s * table.b44, table.inertia_kg_m2, table.frequency)
+    elif isinstance(table, TabulatedDamping):
+        scaled = TabulatedDamping(table.amplitude, s * table.table)
+    else:
+        raise TypeError(f"scale_damping: cannot scale a {damping.kind!r} damping holding {type(table).__name__}")
+    return dataclasses.replace(damping, ikeda=scaled, label=label)

@@ -38,7 +38,7 @@ import xarray as xr
 from rollkit.core.signals import find_extrema
 from rollkit.damping.models import nu_equivalent
 from rollkit.damping.roll import (ViscousRollDamping, coefficient_roll_damping, ikeda_roll_damping, roll_inertia,
-                                  table_roll_damping)
+                                  scale_damping, table_roll_damping)
 from rollkit.dynamics.hull import GZSimulator, HullSimulator, RegularWave
 from rollkit.hydrodynamics.retardation import RadiationModel
 from rollkit.ship import Ship
@@ -46,8 +46,8 @@ from rollkit.ship import Ship
 if TYPE_CHECKING:  # pragma: no cover
     from rollkit.dynamics.forces import ForceModel
 
-__all__ = ["DAMPING_KINDS", "DECAY_RADIATION", "check_damping_model", "free_decay_damping", "response_frequency",
-           "roll_damping_for", "ship_simulator", "simulate_ship"]
+__all__ = ["DAMPING_KINDS", "DECAY_RADIATION", "check_damping_model", "check_damping_scale", "free_decay_damping",
+           "response_frequency", "roll_damping_for", "ship_simulator", "simulate_ship"]
 
 DAMPING_KINDS = ("none", "ikeda", "blended", "decay", "coefficients")
 DECAY_RADIATION = ("rung", "strip")
@@ -258,6 +258,22 @@ def ship_simulator(ship: Ship, rung: str, *, speed_m_s: float, radiation_model: 
                          forces=models)
 
 
+def check_damping_scale(damping_scale: float, roll_damping: str) -> None:
+    """Refuse a damping scale that is not a finite number >= 0, or one other than 1 for ``blended``.
+
+    Raises
+    ------
+    ValueError
+        Naming the scale and what was expected.
+    """
+    s = float(damping_scale)
+    if not (math.isfinite(s) and s >= 0):
+        raise ValueError(f"damping scale must be a finite number >= 0, got {damping_scale!r}")
+    if roll_damping == "blended" and s != 1.0:
+        raise ValueError(f"damping scale {s:g}: blended damping iterates Ikeda's damping to the simulated amplitude "
+                         "and takes no scale (scale ikeda instead)")
+
+
 def check_damping_model(forces: "Sequence[ForceModel] | None", roll_damping: str) -> None:
     """Refuse a viscous roll damping (other than ``"none"``) for a force list that has no model to take it.
 
@@ -282,8 +298,12 @@ def simulate_ship(ship: Ship, *, rung: str = "6dof", radiation: str = "memory", 
                   radiation_model: RadiationModel | None = None, capsize_angle_rad: float | None = None,
                   progress: Callable[[int, int], None] | None = None, decay_radiation: str = "rung",
                   course_keeping: bool | None = None,
-                  forces: "Sequence[ForceModel] | None" = None) -> xr.Dataset:
+                  forces: "Sequence[ForceModel] | None" = None, damping_scale: float = 1.0) -> xr.Dataset:
     """Simulate one run of the ship on a hull rung (see the module docstring).
+
+    ``damping_scale`` multiplies the viscous roll damping's moment
+    (:func:`rollkit.damping.roll.scale_damping`; 0 leaves radiation alone, ``blended`` refuses a
+    scale other than 1, since it iterates Ikeda's damping to the amplitude).
 
     ``decay_radiation`` chooses how decay (and coefficient-file) damping is split from what
     the rung already gives (:func:`decay_roll_damping`). ``course_keeping`` and ``forces`` choose
@@ -311,8 +331,10 @@ def simulate_ship(ship: Ship, *, rung: str = "6dof", radiation: str = "memory", 
                          radiation_model=rad, capsize_angle_rad=capsize_angle_rad, course_keeping=course_keeping,
                          forces=forces)
     check_damping_model(forces, roll_damping)
+    check_damping_scale(damping_scale, roll_damping)
     damping = roll_damping_for(roll_damping, ship, rad, omega=omega, speed_m_s=speed_m_s, coefficients=coefficients,
                                simulator=sim, decay_radiation=decay_radiation)
+    damping = scale_damping(damping, damping_scale)
     sim.roll_damping = damping
     kw = dict(duration_s=duration_s, dt_s=dt_s, roll0_rad=roll0_rad)
     if rung != "gz":

@@ -36,7 +36,8 @@ def simulate_sea(ship: Ship, seas: IrregularSea | Sequence[IrregularSea], *, run
                  smith: bool = True, radiation_model: RadiationModel | None = None,
                  capsize_angle_rad: float | None = None, amplitude_step_m: float | None = None,
                  sample_dt_s: float | None = None, decay_radiation: str = "rung", radiation: str = "memory",
-                 progress=None, course_keeping: bool | None = None, forces=None) -> xr.Dataset:
+                 progress=None, course_keeping: bool | None = None, forces=None,
+                 damping_scale: float = 1.0) -> xr.Dataset:
     """Simulate one run per sea (realisations) of the ship in irregular seas.
 
     Parameters
@@ -64,6 +65,8 @@ def simulate_sea(ship: Ship, seas: IrregularSea | Sequence[IrregularSea], *, run
     course_keeping, forces
         The 3dof/6dof rungs' force models, as :func:`~rollkit.dynamics.ladder.ship_simulator`
         (by default a yaw autopilot on the 6dof rung under way; the gz rung refuses both).
+    damping_scale
+        Factor on the viscous roll damping's moment (:func:`rollkit.damping.roll.scale_damping`).
 
     Returns
     -------
@@ -74,8 +77,9 @@ def simulate_sea(ship: Ship, seas: IrregularSea | Sequence[IrregularSea], *, run
         ship, rung, damping, step, natural roll period, ``capsize_angle_rad`` and the sea's
         metadata (of the first run).
     """
+    from rollkit.damping.roll import scale_damping
     from rollkit.dynamics import grim
-    from rollkit.dynamics.ladder import roll_damping_for, ship_simulator
+    from rollkit.dynamics.ladder import check_damping_scale, roll_damping_for, ship_simulator
 
     seas = [seas] if isinstance(seas, IrregularSea) else list(seas)
     if rung not in ("gz", "3dof", "6dof"):
@@ -87,17 +91,18 @@ def simulate_sea(ship: Ship, seas: IrregularSea | Sequence[IrregularSea], *, run
     if rung == "gz" and (forces is not None or course_keeping):
         raise ValueError("the gz rung (Grim's effective wave) integrates roll only: it takes no force models or "
                          "course keeping (use the 3dof or 6dof rung)")
+    check_damping_scale(damping_scale, roll_damping)
     rad = radiation_model if radiation_model is not None else RadiationModel.from_ship(ship, speed_m_s)
     if rung != "gz":
         return _hull_sea(ship, seas, rung, roll_damping, coefficients, speed_m_s, duration_s, dt_s, roll0_rad, smith,
                          rad, capsize_angle_rad, sample_dt_s, decay_radiation, progress, radiation,
-                         course_keeping, forces)
+                         course_keeping, forces, damping_scale)
     sim = ship_simulator(ship, "gz", speed_m_s=speed_m_s, radiation_model=rad, smith=smith,
                          capsize_angle_rad=capsize_angle_rad)
     omega = sim.roll_frequency(None)
     damping = roll_damping_for(roll_damping, ship, rad, omega=omega, speed_m_s=speed_m_s, coefficients=coefficients,
                                simulator=sim, decay_radiation=decay_radiation)
-    sim.roll_damping = damping
+    sim.roll_damping = scale_damping(damping, damping_scale)
     g = grim.GrimSimulator(sim, **({} if amplitude_step_m is None else {"amplitude_step_m": amplitude_step_m}))
     out = g.run(seas, duration_s=duration_s, dt_s=dt_s, roll0_rad=roll0_rad, sample_dt_s=sample_dt_s)
     nb = len(seas)
@@ -131,8 +136,9 @@ def simulate_sea(ship: Ship, seas: IrregularSea | Sequence[IrregularSea], *, run
 
 def _hull_sea(ship, seas, rung, roll_damping, coefficients, speed, duration_s, dt_s, roll0_rad, smith, rad,
               capsize_angle_rad, sample_dt_s, decay_radiation, progress, radiation, course_keeping=None,
-              forces=None) -> xr.Dataset:
+              forces=None, damping_scale=1.0) -> xr.Dataset:
     """:func:`simulate_sea` on the 3dof/6dof rungs (HullSimulator, the force models of :func:`ship_simulator`)."""
+    from rollkit.damping.roll import scale_damping
     from rollkit.dynamics.ladder import check_damping_model, roll_damping_for, ship_simulator
 
     # by default the 6dof rung under way has an autopilot (the bare hull loses its course)
@@ -142,7 +148,7 @@ def _hull_sea(ship, seas, rung, roll_damping, coefficients, speed, duration_s, d
     omega = sim.natural_frequencies()["roll"]
     damping = roll_damping_for(roll_damping, ship, rad, omega=omega, speed_m_s=speed, coefficients=coefficients,
                                simulator=sim, decay_radiation=decay_radiation)
-    sim.roll_damping = damping
+    sim.roll_damping = scale_damping(damping, damping_scale)
     ds = sim.simulate(None, waves=seas, duration_s=duration_s, dt_s=dt_s, roll0_rad=roll0_rad, analyse=False,
                       sample_dt_s=sample_dt_s, progress=progress)
     ds = ds.assign(seed=("run", [int(s.metadata.get("seed", -1)) for s in seas]))

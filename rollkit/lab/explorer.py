@@ -29,8 +29,7 @@ dampings (per ship, speed and response frequency). ``blended`` damping runs
 :func:`~rollkit.dynamics.ladder.simulate_ship` itself; irregular seas run
 :func:`rollkit.dynamics.sea_runs.simulate_sea` on a seeded
 :func:`rollkit.core.seas.irregular_sea`. A damping scale other than 1 multiplies the viscous
-roll damping (:func:`rollkit.analysis.table2.scale_damping`); the command line has no such
-flag, and :meth:`Explorer.command_line` says so.
+roll damping (:func:`rollkit.damping.roll.scale_damping`; ``rollkit simulate --damping-scale``).
 
 KG and k_xx other than the ship file's make a ship ``dataclasses.replace(ship, kg_m=...,
 kxx_m=...)``; the command line takes it as a ship file, which :meth:`Explorer.write_ship`
@@ -217,9 +216,6 @@ class ExplorerState:
             if self.damping == "blended":
                 raise ValueError("damping = 'blended': it iterates on a steady amplitude, which an irregular sea "
                                  "does not have; expected none, ikeda or decay")
-            if self.damping_scale != 1:
-                raise ValueError(f"damping_scale = {self.damping_scale!r}: irregular seas run through "
-                                 "rollkit.dynamics.sea_runs.simulate_sea, which takes no scale; expected 1")
 
     def replace(self, **changes: Any) -> "ExplorerState":
         """A copy with ``changes`` (:func:`dataclasses.replace`)."""
@@ -465,7 +461,7 @@ class Explorer:
             return self._simulators[key]
 
     def _damping(self, state: ExplorerState, ship, rad, sim, wave, speed: float):
-        from rollkit.analysis.table2 import scale_damping
+        from rollkit.damping.roll import scale_damping
         from rollkit.dynamics.ladder import response_frequency, roll_damping_for
 
         omega = response_frequency(ship, rad, wave, speed)
@@ -542,7 +538,8 @@ class Explorer:
         ds = simulate_sea(ship, [sea], rung=state.rung, roll_damping=state.damping,
                           coefficients=self.coefficients(state), speed_m_s=speed, duration_s=state.duration_s,
                           dt_s=state.dt_s, roll0_rad=math.radians(state.roll0_deg),
-                          radiation_model=self.radiation_model(state), progress=progress if state.rung != "gz" else None)
+                          radiation_model=self.radiation_model(state), progress=progress if state.rung != "gz" else None,
+                          damping_scale=float(state.damping_scale))
         if "wave" not in ds:   # gz: the elevation at midship, as rollkit simulate --sea writes it
             wave = sea.phasor_sums(ds["time"].values, sea.amplitude_m, 0.0, 0.0, speed)[0].real
             ds["wave"] = (("run", "time"), wave[None, :])
@@ -817,10 +814,8 @@ class Explorer:
         cmd += ["--duration-s", _g(state.duration_s), "--roll0-deg", _g(state.roll0_deg)]
         if state.dt_s is not None:
             cmd += ["--dt-s", _g(state.dt_s)]
-        if state.damping_scale != 1:
-            notes.append(f"# not expressible on the command line: damping_scale = {state.damping_scale:g} (the viscous "
-                         "roll damping times that factor, rollkit.analysis.table2.scale_damping); the command runs "
-                         "scale 1")
+        if state.damping_scale != 1 and state.damping != "none":
+            cmd += ["--damping-scale", _g(state.damping_scale)]
         return " ".join(shlex.quote(c) for c in cmd) + "".join("\n" + n for n in notes)
 
     def save(self, path: str | os.PathLike, ds: xr.Dataset | None = None, state: ExplorerState | None = None) -> Path:

@@ -1,0 +1,91 @@
+"""``rollkit simulate --damping-scale``: the viscous roll damping's moment (beyond radiation) times a factor.
+
+Checked against dampings given another way: a coefficient file scaled by 2 is the file with
+twice its coefficients; a scale of 0 is ``--roll-damping none``; Ikeda scaled by 1 is Ikeda.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from rollkit.cli import commands as cli
+
+REPO = Path(__file__).resolve().parents[1]
+SHIP = str(REPO / "data" / "c11" / "ship.json")
+WAVE = ["--wave-height-m", "6", "--wave-length-m", "262"]
+
+
+@pytest.fixture(scope="module")
+def cache(tmp_path_factory):
+    d = tmp_path_factory.mktemp("rollkit-cache")
+    mp = pytest.MonkeyPatch()
+    mp.setenv("ROLLKIT_CACHE_DIR", str(d))
+    from rollkit.ship import load_ship
+
+    cli._radiation_model(load_ship(SHIP), SHIP, 0.0)
+    yield d
+    mp.undo()
+
+
+def _main(argv: list[str]) -> int:
+    try:
+        return cli.main(argv)
+    except SystemExit as exc:
+        return int(exc.code)
+
+
+def _json(capsys, *argv: str) -> dict:
+    status = _main(list(argv) + ["--json", "--quiet"])
+    out, err = capsys.readouterr()
+    assert status == 0, err
+    return json.loads(out)
+
+
+@pytest.mark.parametrize("rung", ["gz", "3dof"])
+def test_a_scaled_file_is_the_file_with_scaled_coefficients(cache, capsys, tmp_path, rung):
+    one = tmp_path / "one.json"
+    two = tmp_path / "two.json"
+    # viscous damping beyond radiation (a file of the total would have the rung's radiation taken off
+    # before the scale: the scale is on the viscous part)
+    one.write_text(json.dumps({"nu": 0.004, "alpha": 0.03, "beta": 0.1, "includes_radiation": False}))
+    two.write_text(json.dumps({"nu": 0.008, "alpha": 0.06, "beta": 0.2, "includes_radiation": False}))
+    base = ["simulate", "--ship", SHIP, "--rung", rung, "--duration-s", "600", *WAVE]
+    a = _json(capsys, *base, "--roll-damping", str(one), "--damping-scale", "2")
+    b = _json(capsys, *base, "--roll-damping", str(two))
+    assert a["damping_scale"] == 2.0 and b["damping_scale"] == 1.0
+    assert a["max_roll_deg"] == pytest.approx(b["max_roll_deg"], rel=1e-9, abs=1e-9)
+    c = _json(capsys, *base, "--roll-damping", str(one), "--damping-scale", "0")
+    d = _json(capsys, *base, "--roll-damping", "none")
+    assert c["max_roll_deg"] == pytest.approx(d["max_roll_deg"], rel=1e-9, abs=1e-9)
+    assert c["max_roll_deg"] > a["max_roll_deg"]          # less damping rolls more (or as much)
+
+
+def test_ikeda_scaled_by_one_and_the_sea_run(cache, capsys):
+    base = ["simulate", "--ship", SHIP, "--rung", "gz", "--duration-s", "600", *WAVE, "--roll-damping", "ikeda"]
+    a = _json(capsys, *base, "--damping-scale", "1")
+    b = _json(capsys, *base)
+    assert a["max_roll_deg"] == b["max_roll_deg"]
+    sea = ["simulate", "--ship", SHIP, "--sea", "jonswap", "--hs-m", "8", "--tp-s", "11.5", "--duration-s", "1200",
+           "--components", "60"]
+    zero = _json(capsys, *sea, "--damping-scale", "0")
+    none = _json(capsys, *sea, "--roll-damping", "none")
+    assert zero["roll_std_deg"] == pytest.approx(none["roll_std_deg"], rel=1e-9)
+    assert zero["damping_scale"] == 0.0
+
+
+@pytest.mark.parametrize("extra, match", [
+    (["--damping-scale", "-1"], "expected a finite factor >= 0"),
+    (["--damping-scale", "nan"], "expected a finite factor >= 0"),
+    (["--roll-damping", "none", "--damping-scale", "2"], "with --roll-damping none it does nothing"),
+    (["--roll-damping", "blended", "--damping-scale", "2"], "blended damping iterates"),
+    (["--sea", "jonswap", "--hs-m", "6", "--tp-s", "12", "--roll-damping", "none", "--damping-scale", "2"],
+     "with --roll-damping none it does nothing"),
+])
+def test_bad_scales_are_refused(cache, capsys, extra, match):
+    assert _main(["simulate", "--ship", SHIP, "--rung", "gz", "--duration-s", "60", *extra]) == 2
+    assert match in capsys.readouterr()[1]
+    assert _main(["simulate", "--model", "m.json", "--damping-scale", "2"]) == 2
+    assert "--damping-scale belongs to the hull rungs" in capsys.readouterr()[1]
