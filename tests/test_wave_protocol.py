@@ -13,9 +13,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from rollkit.core.seas import IrregularSea, irregular_sea
+from rollkit.core.seas import ComponentWave, IrregularSea, as_sea, irregular_sea
 from rollkit.core.spectra import jonswap
-from rollkit.core.wave_protocol import ComponentWave, Wave, WaveComponents, as_sea
+from rollkit.core.wave_protocol import Wave, WaveComponents
 from rollkit.dynamics.hull import HullSimulator, RegularWave
 
 C11 = Path(__file__).resolve().parents[1] / "data" / "c11" / "ship.json"

@@ -66,9 +66,10 @@ import numpy as np
 import xarray as xr
 
 from rollkit.core.spectra import Spectrum
+from rollkit.core.wave_protocol import Wave, WaveComponents
 
-__all__ = ["ExponentialBasis", "IrregularSea", "exponential_basis", "grim_transfer", "irregular_sea",
-           "realised_spectrum"]
+__all__ = ["ComponentWave", "ExponentialBasis", "IrregularSea", "as_sea", "exponential_basis", "grim_transfer",
+           "irregular_sea", "realised_spectrum"]
 
 #: spacing rules of :func:`irregular_sea`
 SPACINGS = ("random", "equal")
@@ -118,10 +119,8 @@ class IrregularSea:
             raise ValueError("IrregularSea amplitudes must be >= 0 and frequencies > 0")
 
     # ------------------------------------------------------------------ per component
-    def components(self):
+    def components(self) -> WaveComponents:
         """The components (:class:`rollkit.core.wave_protocol.WaveComponents`: the wave protocol)."""
-        from rollkit.core.wave_protocol import WaveComponents
-
         return WaveComponents(self.amplitude_m, self.omega_rad_s, self.heading_rad, self.phase_rad, self.g)
 
     @property
@@ -493,3 +492,54 @@ def realised_spectrum(record: xr.Dataset | np.ndarray, dt_s: float | None = None
     ds["omega"].attrs.update(units="rad/s", long_name="wave frequency")
     ds.attrs.update(hm0_m=4.0 * math.sqrt(m0), hs_std_m=4.0 * float(np.std(zeta)))
     return ds
+
+
+def as_sea(wave: Wave, *, where: str = "wave"):
+    """The :class:`~rollkit.core.seas.IrregularSea` of a wave's components (an IrregularSea itself unchanged).
+
+    Raises
+    ------
+    TypeError
+        ``wave`` has no ``components()``.
+    ValueError
+        Components that are not 1-D arrays of one length with amplitudes ≥ 0, frequencies > 0
+        (the message names ``where``).
+    """
+    if isinstance(wave, IrregularSea):
+        return wave
+    if not callable(getattr(wave, "components", None)):
+        raise TypeError(f"{where}: expected a wave (RegularWave, IrregularSea or a rollkit.core.wave_protocol.Wave "
+                        f"with components()), got {type(wave).__name__}")
+    c = WaveComponents(*wave.components())
+    try:
+        return IrregularSea(np.asarray(c.amplitude_m, float), np.asarray(c.omega_rad_s, float),
+                            np.asarray(c.heading_rad, float), np.asarray(c.phase_rad, float), g=float(c.g),
+                            metadata={"source": type(wave).__name__})
+    except ValueError as exc:
+        raise ValueError(f"{where} ({type(wave).__name__}.components()): {exc}") from None
+
+
+class ComponentWave:
+    """A base for waves of one's own: define :meth:`components`; the fields come from them.
+
+    Every field is that of :func:`as_sea` of the components (:class:`IrregularSea`).
+    """
+
+    def components(self) -> WaveComponents:  # pragma: no cover - the subclass's
+        raise NotImplementedError("a ComponentWave defines components()")
+
+    def encounter_frequency(self, speed_m_s: float = 0.0) -> np.ndarray:
+        """``ω_e`` [rad/s] per component."""
+        return as_sea(self).encounter_frequency(speed_m_s)
+
+    def elevation(self, x_m, y_m, t_s, speed_m_s: float = 0.0) -> np.ndarray:
+        """``ζ`` [m] (:meth:`rollkit.core.seas.IrregularSea.elevation`)."""
+        return as_sea(self).elevation(x_m, y_m, t_s, speed_m_s)
+
+    def slope(self, x_m, y_m, t_s, speed_m_s: float = 0.0, yaw_rad: float = 0.0) -> np.ndarray:
+        """Slope along the yawed axis (:meth:`rollkit.core.seas.IrregularSea.slope`)."""
+        return as_sea(self).slope(x_m, y_m, t_s, speed_m_s, yaw_rad)
+
+    def pressure_head(self, x_m, y_m, z_m, t_s, speed_m_s: float = 0.0, stretching: str = "wheeler") -> np.ndarray:
+        """Pressure head [m] (:meth:`rollkit.core.seas.IrregularSea.pressure_head`)."""
+        return as_sea(self).pressure_head(x_m, y_m, z_m, t_s, speed_m_s, stretching)

@@ -15,10 +15,11 @@ ship's reference point, ``y`` to port; the conventions of :mod:`rollkit.core.sea
 
 :class:`rollkit.dynamics.hull.RegularWave` (one component) and
 :class:`rollkit.core.seas.IrregularSea` are the built-in waves. A wave of one's own (a focused
-group, a measured record's components) subclasses :class:`ComponentWave` and defines
-:meth:`~Wave.components` only: the fields follow from them, and
+group, a measured record's components) subclasses :class:`rollkit.core.seas.ComponentWave` and
+defines :meth:`~Wave.components` only: the fields follow from them, and
 :meth:`rollkit.dynamics.hull.HullSimulator.simulate` runs it as the irregular sea of its
-components (:func:`as_sea`).
+components (:func:`rollkit.core.seas.as_sea`). This module imports nothing of rollkit, so that
+every wave can name the protocol.
 """
 
 from __future__ import annotations
@@ -27,7 +28,7 @@ from typing import NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
 
-__all__ = ["ComponentWave", "Wave", "WaveComponents", "as_sea"]
+__all__ = ["Wave", "WaveComponents"]
 
 
 class WaveComponents(NamedTuple):
@@ -58,56 +59,3 @@ class Wave(Protocol):
 
     def pressure_head(self, x_m, y_m, z_m, t_s, speed_m_s: float = 0.0, stretching: str = "wheeler") -> np.ndarray:
         """Total pressure over ``ρ g`` [m] at ``z`` (up from the mean level), zero above the surface."""
-
-
-def as_sea(wave: Wave, *, where: str = "wave"):
-    """The :class:`~rollkit.core.seas.IrregularSea` of a wave's components (an IrregularSea itself unchanged).
-
-    Raises
-    ------
-    TypeError
-        ``wave`` has no ``components()``.
-    ValueError
-        Components that are not 1-D arrays of one length with amplitudes ≥ 0, frequencies > 0
-        (the message names ``where``).
-    """
-    from rollkit.core.seas import IrregularSea
-
-    if isinstance(wave, IrregularSea):
-        return wave
-    if not callable(getattr(wave, "components", None)):
-        raise TypeError(f"{where}: expected a wave (RegularWave, IrregularSea or a rollkit.core.wave_protocol.Wave "
-                        f"with components()), got {type(wave).__name__}")
-    c = WaveComponents(*wave.components())
-    try:
-        return IrregularSea(np.asarray(c.amplitude_m, float), np.asarray(c.omega_rad_s, float),
-                            np.asarray(c.heading_rad, float), np.asarray(c.phase_rad, float), g=float(c.g),
-                            metadata={"source": type(wave).__name__})
-    except ValueError as exc:
-        raise ValueError(f"{where} ({type(wave).__name__}.components()): {exc}") from None
-
-
-class ComponentWave:
-    """A base for waves of one's own: define :meth:`components`; the fields come from them.
-
-    Every field is that of :func:`as_sea` of the components (:class:`~rollkit.core.seas.IrregularSea`).
-    """
-
-    def components(self) -> WaveComponents:  # pragma: no cover - the subclass's
-        raise NotImplementedError("a ComponentWave defines components()")
-
-    def encounter_frequency(self, speed_m_s: float = 0.0) -> np.ndarray:
-        """``ω_e`` [rad/s] per component."""
-        return as_sea(self).encounter_frequency(speed_m_s)
-
-    def elevation(self, x_m, y_m, t_s, speed_m_s: float = 0.0) -> np.ndarray:
-        """``ζ`` [m] (:meth:`rollkit.core.seas.IrregularSea.elevation`)."""
-        return as_sea(self).elevation(x_m, y_m, t_s, speed_m_s)
-
-    def slope(self, x_m, y_m, t_s, speed_m_s: float = 0.0, yaw_rad: float = 0.0) -> np.ndarray:
-        """Slope along the yawed axis (:meth:`rollkit.core.seas.IrregularSea.slope`)."""
-        return as_sea(self).slope(x_m, y_m, t_s, speed_m_s, yaw_rad)
-
-    def pressure_head(self, x_m, y_m, z_m, t_s, speed_m_s: float = 0.0, stretching: str = "wheeler") -> np.ndarray:
-        """Pressure head [m] (:meth:`rollkit.core.seas.IrregularSea.pressure_head`)."""
-        return as_sea(self).pressure_head(x_m, y_m, z_m, t_s, speed_m_s, stretching)

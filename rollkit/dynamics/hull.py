@@ -70,7 +70,8 @@ import xarray as xr
 from rollkit import RollkitWarning
 from rollkit.core.odeint import rk4_step
 from rollkit.core.units import annotate
-from rollkit.core.wave_protocol import ComponentWave, WaveComponents
+from rollkit.core.seas import ComponentWave
+from rollkit.core.wave_protocol import WaveComponents
 from rollkit.dynamics import gz_loop, steps
 from rollkit.hydrodynamics.retardation import RadiationMemory, RadiationModel
 from rollkit.hydrostatics.pressure import HullPressure, ship_station_wave, station_wave
@@ -108,7 +109,7 @@ class RegularWave(ComponentWave):
 
     A :class:`rollkit.core.wave_protocol.Wave` of one component: :meth:`components`, and the
     fields (``elevation``, ``slope``, ``pressure_head``) of
-    :class:`~rollkit.core.wave_protocol.ComponentWave`.
+    :class:`~rollkit.core.seas.ComponentWave`.
 
     Attributes
     ----------
@@ -454,7 +455,7 @@ class HullSimulator:
         wave : RegularWave, IrregularSea or Wave, optional
             The wave of every run (None: calm water), unless ``waves`` gives one per run; another
             :class:`rollkit.core.wave_protocol.Wave` (a class of one's own) runs as the irregular
-            sea of its components (:func:`~rollkit.core.wave_protocol.as_sea`). An
+            sea of its components (:func:`~rollkit.core.seas.as_sea`). An
             :class:`~rollkit.core.seas.IrregularSea` takes the irregular-sea pressure kernel
             (:mod:`rollkit.hydrostatics.pressure_sea`) on its station wave and per-component
             diffraction, in the compiled loop as in the Python one; a batch is all seas (of one
@@ -501,8 +502,7 @@ class HullSimulator:
         if np.any(np.abs(r0) >= self.capsize_angle):
             raise ValueError(f"roll0 must be below the capsize angle {math.degrees(self.capsize_angle):g} deg")
         run_waves = list(waves) if waves is not None else [wave] * nb
-        from rollkit.core.seas import IrregularSea
-        from rollkit.core.wave_protocol import as_sea
+        from rollkit.core.seas import IrregularSea, as_sea
 
         # a wave of one's own (rollkit.core.wave_protocol.Wave) runs as the irregular sea of its components
         run_waves = [w if w is None or isinstance(w, (RegularWave, IrregularSea))
