@@ -3,7 +3,7 @@
 At each instant the sea along the ship is replaced by Grim's effective wave (Grim 1961;
 :mod:`rollkit.core.seas`): the regular wave of the ship's length ``L = Lpp`` fitted by least
 squares to the instantaneous profile at the centreline, with amplitude ``ζ_eff(t)`` and crest
-position ``x_c(t)``. The roll equation is the gz rung's (:class:`rollkit.dynamics.hull.GZSimulator`)::
+position ``x_c(t)``. The roll equation is the gz rung's (:class:`rollkit.dynamics.gz_rung.GZSimulator`)::
 
     (I_xx + A44) φ'' + B44 φ' + M_v(φ, φ') + m g (GZ(φ; ζ_eff(t), x_c(t)) - y_G cos φ) = 0,
 
@@ -157,7 +157,7 @@ def available() -> bool:
 
 
 class GrimSimulator:
-    """The gz rung of :class:`~rollkit.dynamics.hull.GZSimulator` driven by Grim's effective wave.
+    """The gz rung of :class:`~rollkit.dynamics.gz_rung.GZSimulator` driven by Grim's effective wave.
 
     Parameters
     ----------
@@ -243,7 +243,7 @@ class GrimSimulator:
         ValueError
             A bad duration or step (:mod:`rollkit.dynamics.steps`), seas of different gravity.
         """
-        from rollkit.dynamics.hull import default_dt_s
+        from rollkit.dynamics.rung_basics import default_dt_s
 
         g = self.gz
         seas = [seas] if isinstance(seas, IrregularSea) else list(seas)
@@ -320,7 +320,7 @@ class GrimSimulator:
 
     def _numpy_loop(self, r0, n_steps, stride, dt, tab, dheel, fa, fc, mg, arm, centre, b44, inertia, damper,
                     roll, capsized, capsize_t) -> None:
-        """The reference loop: RK4 over the batch with NumPy (:func:`rollkit.dynamics.hull.roll_rk4_loop`)."""
+        """The reference loop: RK4 over the batch with NumPy (:func:`rollkit.dynamics.gz_rung.roll_rk4_loop`)."""
         g = self.gz
         na, nc, nh = tab.shape
         rows = np.arange(r0.size)
@@ -349,7 +349,7 @@ class GrimSimulator:
             m = mg * (gz_at(x, 2 * step + (0, 1, 2)[s]) - arm * np.cos(x))
             return -(b44 * v + damper.moment(x - centre, v) + m) / inertia
 
-        from rollkit.dynamics.hull import roll_rk4_loop
+        from rollkit.dynamics.gz_rung import roll_rk4_loop
 
         roll_rk4_loop(acc, r0.copy(), np.zeros(r0.size), n_steps, dt, stride, g.capsize_angle, roll, capsized,
                       capsize_t)
