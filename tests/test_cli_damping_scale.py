@@ -89,3 +89,26 @@ def test_bad_scales_are_refused(cache, capsys, extra, match):
     assert match in capsys.readouterr()[1]
     assert _main(["simulate", "--model", "m.json", "--damping-scale", "2"]) == 2
     assert "--damping-scale belongs to the hull rungs" in capsys.readouterr()[1]
+
+
+def test_scale_one_with_none_and_a_sea_with_a_file_without_omega(cache, capsys, tmp_path):
+    """A scale of 1 changes nothing and is taken with any damping (loops over kinds need no special case);
+    a coefficient file without ``omega`` holds at the natural roll frequency in an irregular sea as in
+    regular waves (the same run as the file with that frequency written in)."""
+    from rollkit.dynamics.ladder import response_frequency
+    from rollkit.hydrodynamics.retardation import RadiationModel
+    from rollkit.ship import load_ship
+
+    base = ["simulate", "--ship", SHIP, "--rung", "gz", "--duration-s", "300", *WAVE, "--roll-damping", "none"]
+    assert _json(capsys, *base, "--damping-scale", "1")["max_roll_deg"] == _json(capsys, *base)["max_roll_deg"]
+    ship = load_ship(SHIP)
+    omega = response_frequency(ship, RadiationModel.from_ship(ship, 0.0), None, 0.0)
+    bare, given = tmp_path / "bare.json", tmp_path / "given.json"
+    bare.write_text(json.dumps({"nu": 0.004, "beta": 0.1, "includes_radiation": False}))
+    given.write_text(json.dumps({"nu": 0.004, "beta": 0.1, "includes_radiation": False, "omega": omega}))
+    sea = ["simulate", "--ship", SHIP, "--sea", "jonswap", "--hs-m", "8", "--tp-s", "11.5", "--duration-s", "900",
+           "--components", "40"]
+    a = _json(capsys, *sea, "--roll-damping", str(bare))
+    b = _json(capsys, *sea, "--roll-damping", str(given))
+    assert a["roll_std_deg"] == pytest.approx(b["roll_std_deg"], rel=1e-9)
+

@@ -175,12 +175,13 @@ def test_course_keeping_flag(cache, capsys, tmp_path):
     out, err = capsys.readouterr()
     assert "lost its course" in err
     assert "course_keeping" not in [f["model"] for f in json.loads(out)["forces"]]
+    assert json.loads(out)["course_lost"] is True
     for flags in ([], ["--course-keeping"]):
         out_csv = tmp_path / f"held{len(flags)}.csv"
         assert _main(common + flags + ["--out", str(out_csv), "--json"]) == 0
         out, err = capsys.readouterr()
         assert "lost its course" not in err
-        assert json.loads(out)["forces"][-1]["model"] == "course_keeping"
+        assert json.loads(out)["forces"][-1]["model"] == "course_keeping" and json.loads(out)["course_lost"] is False
         rows = [ln for ln in out_csv.read_text().splitlines() if not ln.startswith("#")]
         yaw = [abs(float(r.split(",")[6])) for r in rows[1:]]
         assert max(yaw) < 1.0

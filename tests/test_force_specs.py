@@ -119,6 +119,16 @@ def test_a_spec_round_trips_and_standard_takes_the_radiation_kind(tmp_path):
     ('{"forces": [{"model": "tank.py:NotAModel"}]}', "expected a subclass of rollkit.dynamics.forces.ForceModel"),
     ('{"forces": [{"model": "missing.py:X"}]}', "no such Python file"),
     ('{"forces": [{"model": "no_such_module_xyz:X"}]}', "cannot import no_such_module_xyz"),
+    ('{"forces": [{"model": "tank.py:RollSprung"}]}', "no 'RollSprung' in"),
+    ('{"forces": ["standard", "hydrostatics+froude_krylov"]}', "2 HydrostaticFroudeKrylov models"),
+    ('{"forces": ["standard", "viscous_roll_damping"]}', "2 RollDamping models"),
+    ('{"forces": ["standard", "course_keeping", "course_keeping"]}', "2 CourseKeeping models"),
+    ('{"forces": [{"model": "constant_force", "vector": [0, 0, 0, 1, 0, 0], "ramp": "false"}]}',
+     "ramp must be true or false"),
+    ('{"forces": [{"model": "constant_force", "vector": [0, 0, 0, 1, 0, 0], "name": 5}]}',
+     "name must be a non-empty string"),
+    ('{"forces": [{"model": "hydrostatics+froude_krylov", "n_basis": 2.7}]}', "n_basis must be an integer"),
+    ('{"forces": ["standard"], "comment": "x"}', "unknown key 'comment'"),
 ])
 def test_bad_force_files_name_the_file_entry_and_field(tmp_path, content, match):
     (tmp_path / "tank.py").write_text(USER_CLASS)
@@ -209,3 +219,54 @@ def test_force_flags_refused_where_they_mean_nothing(cache, capsys, tmp_path):
                   "--components", "20", "--duration-s", "60", "--forces", std, "--json"]) == 0
     assert [f["model"] for f in json.loads(capsys.readouterr()[0])["forces"]][:2] == ["hydrostatics+froude_krylov",
                                                                                       "diffraction"]
+
+
+def test_a_users_class_is_checked_and_recorded(tmp_path):
+    """A user's force of the wrong shape is refused naming the model; a class with parameters but no
+    parameters() warns when its list is recorded (the record would not rebuild the run)."""
+    import warnings
+
+    from rollkit import RollkitWarning
+    from rollkit.dynamics.hull import HullSimulator
+    from rollkit.hydrodynamics.retardation import RadiationModel
+    from rollkit.ship import load_ship
+
+    class Flat(fm.ForceModel):
+        name = "flat"
+
+        def force(self, t, q, v, stage):
+            return np.zeros((q.shape[0], 3))
+
+    class Quiet(fm.ForceModel):
+        def __init__(self, k=1.0):
+            self.k = k
+
+    ship = load_ship(SHIP)
+    sim = HullSimulator(ship, "3dof", radiation_model=RadiationModel.from_ship(ship, 0.0),
+                        forces=fm.standard_forces() + [Flat()])
+    with pytest.raises(ValueError, match=r"force model .*Flat.*returned shape \(1, 3\), expected \(1, 6\)"):
+        sim.simulate(None, duration_s=5.0)
+    with pytest.warns(RollkitWarning, match="defines no parameters"):
+        fs.force_spec([Quiet(k=3.0)])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        fs.force_spec(fm.standard_forces() + [Flat()])       # no parameters to lose: no warning
+
+
+def test_netcdf_and_json_record_the_list_and_the_lost_course(cache, capsys, tmp_path):
+    import xarray as xr
+
+    path = _write(tmp_path / "f.json", ["standard", {"model": "constant_force", "vector": [0, 0, 0, -1e7, 0, 0],
+                                                     "ramp": True, "name": "wind_heel"}])
+    out = tmp_path / "run.nc"
+    assert _main(["simulate", "--ship", SHIP, "--rung", "3dof", "--forces", path, "--duration-s", "30",
+                  "--out", str(out), "--json", "--quiet"]) == 0
+    result = json.loads(capsys.readouterr()[0])
+    assert result["course_lost"] is False
+    with xr.open_dataset(out) as ds:
+        recorded = json.loads(ds.attrs["forces"])
+    assert recorded == result["forces"] and recorded[-1]["name"] == "wind_heel"
+    assert fs.force_spec(fs.forces_from_spec(recorded)) == recorded
+    assert _main(["simulate", "--ship", SHIP, "--rung", "3dof", "--course-keeping", "--duration-s", "30"]) == 2
+    assert "the 3dof rung has no yaw" in capsys.readouterr()[1]
+

@@ -108,7 +108,7 @@ def test_a_user_force_class_is_summed(c11, rad):
 def test_bad_force_lists_are_refused(c11, rad):
     with pytest.raises(ValueError, match="force models"):
         HullSimulator(c11, "3dof", radiation_model=rad, forces=[object()])
-    with pytest.raises(ValueError, match="at most one Radiation"):
+    with pytest.raises(ValueError, match="2 Radiation models"):
         HullSimulator(c11, "3dof", radiation_model=rad, forces=[fm.Radiation(), fm.Radiation("constant")])
     with pytest.raises(ValueError, match="6 finite"):
         fm.ConstantForce([1.0, 2.0])

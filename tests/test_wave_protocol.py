@@ -76,3 +76,14 @@ def test_a_wave_of_ones_own_runs_as_the_sea_of_its_components():
 
     with pytest.raises(ValueError, match=r"waves\[1\] \(Broken.components\(\)\)"):
         sim.simulate(None, waves=[mine, Broken()], duration_s=10.0)
+
+
+def test_a_breaking_component_is_refused():
+    class Steep(ComponentWave):
+        def components(self):   # a = 30 m at lambda = 262 m: H/lambda = 0.23 > 1/7
+            k = 2 * math.pi / 262.0
+            return WaveComponents(np.array([1.0, 30.0]), np.array([0.5, math.sqrt(9.81 * k)]), np.zeros(2), np.zeros(2))
+
+    with pytest.raises(ValueError, match=r"component 1 \(amplitude 30 m, wave length 262 m\) exceeds the breaking"):
+        as_sea(Steep())
+

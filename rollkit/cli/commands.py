@@ -575,7 +575,7 @@ def _damping_choice(args: argparse.Namespace) -> tuple[str, dict | None]:
     if scale is not None:
         if not (math.isfinite(scale) and scale >= 0):
             raise ValueError(f"--damping-scale {scale:g}: expected a finite factor >= 0")
-        if kind == "none":
+        if kind == "none" and scale != 1.0:
             raise ValueError("--damping-scale: scales the viscous roll damping; with --roll-damping none it does "
                              "nothing")
         if kind == "blended" and scale != 1.0:
@@ -610,7 +610,7 @@ def _simulate_ship(args: argparse.Namespace) -> int:
                                  "wave quasi-statically); use --rung 3dof or 6dof for an initial heave or pitch")
         if getattr(args, "course_keeping", None) is not None:
             raise ValueError(f"{course_flag(args)}: the gz rung has no yaw (it integrates roll only); the autopilot is "
-                             "for --rung 3dof or 6dof under way")
+                             "for --rung 6dof under way")
         if getattr(args, "forces", None) is not None:
             raise ValueError("--forces: the gz rung integrates roll only (GZ in waves, no force models); use "
                              "--rung 3dof or 6dof")
@@ -696,6 +696,7 @@ def _simulate_ship(args: argparse.Namespace) -> int:
         "speed_kn": speed_kn, "duration_s": float(args.duration_s), "dt_s": float(ds.attrs["dt_s"]),
         "forces": None if forces is None else force_spec(forces),
         "damping_scale": args.damping_scale if args.damping_scale is not None else 1.0,
+        "course_lost": bool(ds.attrs.get("course_lost_runs", 0)),
         "max_roll_deg": float(abs(roll[:n_end]).max()) * deg,
         "final_amplitude_deg": (0.5 * float(quarter.max() - quarter.min()) * deg
                                 if not result["settled"] and not result["capsized"] and quarter.size else None),
@@ -718,7 +719,7 @@ def _simulate_ship(args: argparse.Namespace) -> int:
             meta["forces"] = json.dumps(force_spec(forces))
         if args.out.lower().endswith(".nc"):
             out = run.copy()
-            out.attrs.update({k: v for k, v in meta.items() if k not in out.attrs})
+            out.attrs.update({k: v for k, v in meta.items() if k not in out.attrs or k == "forces"})
             io.write_netcdf(out, args.out)
         else:
             _write_ship_csv(run, args.out, meta)
@@ -1159,9 +1160,9 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--decay", nargs="+", default=[], metavar="REC.csv",
                      help="decay records (--roll-damping decay; --model: when omega0 or damping come from them)")
     sim.add_argument("--damping-scale", type=float, default=None, metavar="FACTOR",
-                     help="multiply the viscous roll damping's moment (beyond radiation: of a decay fit or a file of the "
-                          "total, what remains after the rung's own radiation) by FACTOR (>= 0; default 1; not with "
-                          "none or blended)")
+                     help="multiply the viscous roll damping by FACTOR (>= 0, default 1; not with none or blended). "
+                          "It scales the part added to the rung's own radiation damping, so for decay records or a "
+                          "file of the total damping the rung's radiation is taken off first")
     sim.add_argument("--decay-radiation", choices=["rung", "strip"], default=None,
                      help="decay/FILE.json damping less what the rung gives by itself: its own free decay "
                           "(rung, default) or strip theory's B44 at the decay frequency (strip)")
@@ -1176,7 +1177,7 @@ def build_parser() -> argparse.ArgumentParser:
                      help="wave amplitude at the roll axis [m] (--model)")
     sim.add_argument("--encounter-period-s", type=float, default=None, help="encounter period [s] (--model)")
     sim.add_argument("--duration-s", type=float, default=None,
-                     help="simulated time [s] (--ship: default 1500; required with --model)")
+                     help="simulated time [s] (--ship: default 1500, with --sea 10800; required with --model)")
     sim.add_argument("--dt-s", type=float, default=None,
                      help="fixed time step [s] (--ship; default 1/60 of the shorter of roll and encounter period, "
                           "at most 0.25 s; a step beyond RK4's stability limit for the rung and damping is refused, "
@@ -1191,7 +1192,8 @@ def build_parser() -> argparse.ArgumentParser:
                           "--no-course-keeping gives the bare hull (the run warns when its yaw passes 30 deg; "
                           "3dof has no yaw)")
     sim.add_argument("--forces", default=None, metavar="FORCES.json",
-                     help="3dof/6dof: the force models to sum, as a list in a JSON file ({\"forces\": [\"standard\", "
+                     help="3dof/6dof: the force models to sum, replacing the default list (and with it the 6dof "
+                          "autopilot under way: add {\"model\": \"course_keeping\"}), as a list in a JSON file ({\"forces\": [\"standard\", "
                           "{\"model\": \"constant_force\", \"vector\": [0, 0, 0, 2e7, 0, 0]}]}; a user's class as "
                           "module:Class or file.py:Class): rollkit.dynamics.force_specs")
     sim.add_argument("--out", default=None, help="write the time series (CSV, or netCDF for .nc)")

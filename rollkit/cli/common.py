@@ -207,6 +207,9 @@ def hull_forces(args: argparse.Namespace, rung: str, radiation: str, speed_m_s: 
 
     keep = getattr(args, "course_keeping", None)
     path = getattr(args, "forces", None)
+    if keep is not None and rung == "3dof":
+        raise ValueError(f"{course_flag(args)}: the 3dof rung has no yaw (heave, roll and pitch only); the autopilot "
+                         "is the 6dof rung's (on by default under way)")
     if path is None:
         if keep is None:
             return fm.default_forces(radiation, rung=rung, speed_m_s=speed_m_s)

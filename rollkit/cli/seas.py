@@ -107,7 +107,7 @@ def _coefficients(args: argparse.Namespace) -> tuple[str, dict | None]:
     scale = getattr(args, "damping_scale", None)
     if scale is not None and not (math.isfinite(scale) and scale >= 0):
         raise ValueError(f"--damping-scale {scale:g}: expected a finite factor >= 0")
-    if scale is not None and kind == "none":
+    if scale is not None and kind == "none" and scale != 1.0:
         raise ValueError("--damping-scale: scales the viscous roll damping; with --roll-damping none it does nothing")
     return kind, coefficients
 
@@ -120,7 +120,7 @@ def _write_sea_run(ds, path: str, meta: dict) -> None:
 
     if path.lower().endswith(".nc"):
         out = ds.copy()
-        out.attrs.update({k: v for k, v in meta.items() if k not in out.attrs})
+        out.attrs.update({k: v for k, v in meta.items() if k not in out.attrs or k == "forces"})
         io.write_netcdf(out, path)
         return
     run = ds.isel(run=0)
@@ -160,7 +160,7 @@ def simulate_sea_command(args: argparse.Namespace) -> int:
     _common_checks(args)
     if args.rung == "gz" and getattr(args, "course_keeping", None) is not None:
         raise ValueError(f"{course_flag(args)}: the gz rung has no yaw (Grim's effective wave, roll only); the "
-                         "autopilot is for --rung 3dof or 6dof under way (on by default on 6dof)")
+                         "autopilot is for --rung 6dof under way (on by default there)")
     if args.rung == "gz" and getattr(args, "forces", None) is not None:
         raise ValueError("--forces: the gz rung (Grim's effective wave) integrates roll only, with no force models; "
                          "use --rung 3dof or 6dof")
@@ -225,6 +225,7 @@ def simulate_sea_command(args: argparse.Namespace) -> int:
         "grim_clipped_fraction": float(ds.attrs["grim_clipped_fraction"]) if "grim_clipped_fraction" in ds.attrs else None,
         "forces": None if forces is None else force_spec(forces),
         "damping_scale": args.damping_scale if args.damping_scale is not None else 1.0,
+        "course_lost": bool(ds.attrs.get("course_lost_runs", 0)),
         "data": "synthetic sea (a seeded realisation of the spectrum) on the ship file's hull",
         "wall_s": time.perf_counter() - start, "simulation_wall_s": t_sim,
     }

@@ -502,8 +502,8 @@ def as_sea(wave: Wave, *, where: str = "wave"):
     TypeError
         ``wave`` has no ``components()``.
     ValueError
-        Components that are not 1-D arrays of one length with amplitudes ≥ 0, frequencies > 0
-        (the message names ``where``).
+        Components that are not 1-D arrays of one length with amplitudes ≥ 0, frequencies > 0,
+        or a component steeper than the breaking limit H/λ = 1/7 (the message names ``where``).
     """
     if isinstance(wave, IrregularSea):
         return wave
@@ -512,11 +512,18 @@ def as_sea(wave: Wave, *, where: str = "wave"):
                         f"with components()), got {type(wave).__name__}")
     c = WaveComponents(*wave.components())
     try:
-        return IrregularSea(np.asarray(c.amplitude_m, float), np.asarray(c.omega_rad_s, float),
-                            np.asarray(c.heading_rad, float), np.asarray(c.phase_rad, float), g=float(c.g),
-                            metadata={"source": type(wave).__name__})
+        sea = IrregularSea(np.asarray(c.amplitude_m, float), np.asarray(c.omega_rad_s, float),
+                           np.asarray(c.heading_rad, float), np.asarray(c.phase_rad, float), g=float(c.g),
+                           metadata={"source": type(wave).__name__})
     except ValueError as exc:
         raise ValueError(f"{where} ({type(wave).__name__}.components()): {exc}") from None
+    steep = sea.amplitude_m * sea.k_rad_m > math.pi / 7.0   # H/λ > 1/7 (as RegularWave refuses)
+    if np.any(steep):
+        i = int(np.flatnonzero(steep)[0])
+        raise ValueError(f"{where} ({type(wave).__name__}.components()): component {i} (amplitude "
+                         f"{sea.amplitude_m[i]:g} m, wave length {2 * math.pi / sea.k_rad_m[i]:g} m) exceeds the "
+                         "breaking limit H/λ = 1/7")
+    return sea
 
 
 class ComponentWave:

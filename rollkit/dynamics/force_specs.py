@@ -26,10 +26,12 @@ import importlib
 import importlib.util
 import inspect
 import json
+import warnings
 from collections.abc import Sequence
 from pathlib import Path
 
 import rollkit.dynamics.forces as fm
+from rollkit import RollkitWarning
 
 __all__ = ["FORCE_MODELS", "ForceFileError", "force_spec", "forces_from_spec", "read_forces"]
 
@@ -76,6 +78,10 @@ def read_forces(path: str | Path, *, radiation: str = "memory") -> list[fm.Force
         raise ForceFileError(f"{p}: not a JSON force file ({exc})") from None
     if not isinstance(data, dict) or not isinstance(data.get("forces"), list):
         raise ForceFileError(f'{p}: expected an object with a "forces" list (e.g. {{"forces": ["standard"]}})')
+    unknown = sorted(set(data) - {"forces", "description"})
+    if unknown:
+        raise ForceFileError(f'{p}: unknown key {unknown[0]!r}; a force file has "forces" (and an optional '
+                             '"description")')
     return forces_from_spec(data["forces"], source=str(p), base_dir=p.parent, radiation=radiation)
 
 
@@ -117,6 +123,10 @@ def forces_from_spec(spec: Sequence, *, source: str = "forces", base_dir: str | 
         models.append(model)
     if sum(isinstance(m, fm.Radiation) for m in models) > 1:
         raise ForceFileError(f"{source}: at most one radiation model (\"standard\" includes one)")
+    try:
+        fm.check_force_list(models)
+    except ValueError as exc:
+        raise ForceFileError(f"{source}: {exc}") from None
     return models
 
 
@@ -146,6 +156,8 @@ def _model_class(name: str, where: str, base_dir: str | Path | None) -> tuple[ty
     except Exception as exc:   # the user's module failed to import: say which and why
         raise ForceFileError(f"{where}: cannot import {module_name} ({type(exc).__name__}: {exc})") from None
     cls = getattr(module, cls_name, None)
+    if cls is None:
+        raise ForceFileError(f"{where}: no {cls_name!r} in {module_name}")
     if not (inspect.isclass(cls) and issubclass(cls, fm.ForceModel)):
         raise ForceFileError(f"{where}: {name}: expected a subclass of rollkit.dynamics.forces.ForceModel")
     return cls, name
@@ -156,7 +168,8 @@ def force_spec(models: Sequence[fm.ForceModel]) -> list[dict]:
 
     Built-in models carry their parameters; a user's class its ``module:Class`` name (a class read
     from a file: ``/absolute/path.py:Class``) and, if it defines ``parameters()`` (a dict of its
-    keyword arguments), those.
+    keyword arguments), those; a class that takes parameters without ``parameters()`` warns
+    (its record would not rebuild the run).
     """
     by_class = {cls: name for name, cls in FORCE_MODELS.items()}
     out = []
@@ -167,6 +180,10 @@ def force_spec(models: Sequence[fm.ForceModel]) -> list[dict]:
             params = getattr(m, "parameters", None)
             if callable(params):
                 entry.update(params())
+            elif any(p not in ("self", "args", "kwargs") for p in inspect.signature(type(m)).parameters):
+                warnings.warn(f"force_spec: {entry['model']} takes parameters but defines no parameters() method; the "
+                              "recorded list names the class only and will not rebuild this run", RollkitWarning,
+                              stacklevel=2)
         else:
             entry = {"model": name}
             for attr in _PARAMETERS.get(name, ()):

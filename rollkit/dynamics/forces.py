@@ -36,7 +36,8 @@ import numpy as np
 from rollkit.damping.roll import RollDampingBatch
 
 __all__ = ["ConstantForce", "CourseKeeping", "Diffraction", "ForceModel", "HydrostaticFroudeKrylov", "Radiation", "RollDamping",
-           "RunSetup", "StationKeeping", "default_forces", "standard_forces"]
+           "RunSetup", "SINGLE_MODELS", "StationKeeping", "check_force_list", "default_forces",
+           "standard_forces"]
 
 
 @dataclass
@@ -118,6 +119,8 @@ class HydrostaticFroudeKrylov(ForceModel):
     name = "hydrostatics+froude_krylov"
 
     def __init__(self, n_basis: int = 4) -> None:
+        if isinstance(n_basis, bool) or not isinstance(n_basis, (int, np.integer)) or not 1 <= n_basis <= 12:
+            raise ValueError(f"n_basis must be an integer number of exponentials in [1, 12], got {n_basis!r}")
         self.n_basis = int(n_basis)
 
     def setup(self, run: RunSetup) -> None:
@@ -418,6 +421,10 @@ class ConstantForce(ForceModel):
         f = np.asarray(vector, float).reshape(-1)
         if f.size != 6 or not np.all(np.isfinite(f)):
             raise ValueError(f"ConstantForce needs 6 finite components (Fx, Fy, Fz, Mx, My, Mz), got {vector!r}")
+        if not isinstance(ramp, (bool, np.bool_)):
+            raise ValueError(f"ConstantForce: ramp must be true or false, got {ramp!r}")
+        if not isinstance(name, str) or not name:
+            raise ValueError(f"ConstantForce: name must be a non-empty string, got {name!r}")
         self.vector = f
         self.ramp = bool(ramp)
         self.name = name
@@ -436,6 +443,28 @@ class ConstantForce(ForceModel):
 def standard_forces(radiation: str = "memory") -> list[ForceModel]:
     """Today's model as a list: pressure and weight, diffraction, viscous roll damping, radiation, station keeping."""
     return [HydrostaticFroudeKrylov(), Diffraction(), RollDamping(), Radiation(radiation), StationKeeping()]
+
+
+#: models a force list holds at most once (a second one would count its force twice)
+SINGLE_MODELS = (HydrostaticFroudeKrylov, Diffraction, RollDamping, Radiation, StationKeeping, CourseKeeping)
+
+
+def check_force_list(models: Sequence[ForceModel]) -> None:
+    """Refuse a list that is not force models, or that holds one of :data:`SINGLE_MODELS` twice.
+
+    Raises
+    ------
+    ValueError
+        Naming the model held twice (``standard_forces`` holds all but CourseKeeping).
+    """
+    if not all(hasattr(m, "force") and hasattr(m, "setup") for m in models):
+        raise ValueError("forces: expected force models (rollkit.dynamics.forces.ForceModel)")
+    for cls in SINGLE_MODELS:
+        held = [m for m in models if isinstance(m, cls)]
+        if len(held) > 1:
+            raise ValueError(f"forces: {len(held)} {cls.__name__} models ({', '.join(repr(m) for m in held)}); a list "
+                             "holds each at most once (the standard list has one of each but CourseKeeping: to change "
+                             "one, e.g. n_basis, give the list in full instead of \"standard\")")
 
 
 def default_forces(radiation: str = "memory", *, rung: str = "6dof", speed_m_s: float = 0.0) -> list[ForceModel]:

@@ -79,6 +79,10 @@ class GrimFroudeKrylov(fm.HydrostaticFroudeKrylov):
             rows["phase"][i] = -math.atan2(float(s[0]), float(c[0]))
         return self._sim._hydro(q, t, rows)
 
+    def parameters(self) -> dict:
+        """The keyword arguments (:func:`rollkit.dynamics.force_specs.force_spec` records them)."""
+        return {} if self.length_m is None else {"length_m": self.length_m}
+
     def __repr__(self) -> str:
         return f"GrimFroudeKrylov(length_m={self.length_m!r})"
 

@@ -144,8 +144,6 @@ class HullSimulator:
             raise ValueError(f"rung must be one of {', '.join(RUNG_DOFS)} (the gz rung is GZSimulator), got {rung!r}")
         if radiation not in ("memory", "constant"):
             raise ValueError(f"radiation must be 'memory' or 'constant', got {radiation!r}")
-        if forces is not None and not all(hasattr(m, "force") and hasattr(m, "setup") for m in forces):
-            raise ValueError("forces: expected force models (rollkit.dynamics.forces.ForceModel)")
         if not (math.isfinite(speed_m_s) and speed_m_s >= 0):
             raise ValueError(f"speed must be a finite number >= 0 [m/s], got {speed_m_s:g}")
         self.ship, self.rung, self.speed = ship, rung, float(speed_m_s)
@@ -154,9 +152,8 @@ class HullSimulator:
         #: the force models summed at every stage (:mod:`rollkit.dynamics.forces`), in this order
         self.forces = (list(forces) if forces is not None
                        else _forces.default_forces(radiation, rung=rung, speed_m_s=self.speed))
+        _forces.check_force_list(self.forces)
         kinds = [m.kind for m in self.forces if isinstance(m, _forces.Radiation)]
-        if len(kinds) > 1:
-            raise ValueError("forces: at most one Radiation model")
         radiation = kinds[0] if kinds else "none"
         self.radiation = radiation
         self.stretching, self.smith = stretching, bool(smith)
@@ -517,6 +514,9 @@ class HullSimulator:
             F = None
             for m in before:   # the models' forces in the order of the list (the memory after the linear terms)
                 f = m.force(t, qf, vf, stage)
+                if f is not None and np.shape(f) != qf.shape:
+                    raise ValueError(f"force model {m!r}: force() returned shape {np.shape(f)}, expected "
+                                     f"{qf.shape} (batch, 6) [N, N m]")
                 if f is not None:
                     if F is None:
                         F = f
@@ -529,6 +529,9 @@ class HullSimulator:
             Fa -= qa @ CaT
             for m in after:
                 f = m.force(t, qf, vf, stage)
+                if f is not None and np.shape(f) != qf.shape:
+                    raise ValueError(f"force model {m!r}: force() returned shape {np.shape(f)}, expected "
+                                     f"{qf.shape} (batch, 6) [N, N m]")
                 if f is not None:
                     Fa += f if full else f[:, act]
             return Fa @ MinvT
@@ -615,7 +618,8 @@ class HullSimulator:
                           f"{math.degrees(float(np.abs(traj[:, lost, 5]).max())):.3g} deg): the ship lost its course (the "
                           "hull without a rudder is directionally unstable at speed; the station-keeping springs cannot "
                           "hold it) and its motions are not to be trusted; add rollkit.dynamics.forces.CourseKeeping() "
-                          "to the simulator's forces (simulate --course-keeping; irregular-sea runs under way have it)",
+                          "to the simulator's forces (the default list under way has it; on the command line drop "
+                          "--no-course-keeping, or with --forces add {\"model\": \"course_keeping\"} to the file)",
                           RollkitWarning, stacklevel=2)
         wave_at_g = np.zeros((nb, n_out))
         for i, w in enumerate(run_waves):

@@ -288,7 +288,8 @@ def check_damping_model(forces: "Sequence[ForceModel] | None", roll_damping: str
 
     if not any(isinstance(m, fm.RollDamping) for m in forces):
         raise ValueError(f"roll damping {roll_damping!r}: the force list has no viscous roll damping model "
-                         "(RollDamping, 'viscous_roll_damping' in a force file) to take it")
+                         "(RollDamping, 'viscous_roll_damping' in a force file) to take it: add it, or give no viscous damping "
+                         "(--roll-damping none)")
 
 
 def simulate_ship(ship: Ship, *, rung: str = "6dof", radiation: str = "memory", roll_damping: str = "none",

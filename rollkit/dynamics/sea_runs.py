@@ -79,7 +79,7 @@ def simulate_sea(ship: Ship, seas: IrregularSea | Sequence[IrregularSea], *, run
     """
     from rollkit.damping.roll import scale_damping
     from rollkit.dynamics import grim
-    from rollkit.dynamics.ladder import check_damping_scale, roll_damping_for, ship_simulator
+    from rollkit.dynamics.ladder import check_damping_scale, response_frequency, roll_damping_for, ship_simulator
 
     seas = [seas] if isinstance(seas, IrregularSea) else list(seas)
     if rung not in ("gz", "3dof", "6dof"):
@@ -93,6 +93,9 @@ def simulate_sea(ship: Ship, seas: IrregularSea | Sequence[IrregularSea], *, run
                          "course keeping (use the 3dof or 6dof rung)")
     check_damping_scale(damping_scale, roll_damping)
     rad = radiation_model if radiation_model is not None else RadiationModel.from_ship(ship, speed_m_s)
+    if roll_damping == "coefficients" and coefficients is not None and "omega" not in coefficients:
+        # a coefficient file without its frequency holds at the natural roll frequency (as in regular waves)
+        coefficients = {**coefficients, "omega": response_frequency(ship, rad, None, speed_m_s)}
     if rung != "gz":
         return _hull_sea(ship, seas, rung, roll_damping, coefficients, speed_m_s, duration_s, dt_s, roll0_rad, smith,
                          rad, capsize_angle_rad, sample_dt_s, decay_radiation, progress, radiation,
