@@ -166,7 +166,8 @@ def decay_roll_damping(coefficients: dict, simulator: "GZSimulator | HullSimulat
     inertia, _ = roll_inertia(ship, rad, omega_d)
     a5 = math.radians(5.0)
     return table_roll_damping(A, visc, omega_d, inertia,
-                              label=(f"{label} (records less the rung's own free-decay damping: "
+                              label=(f"{label} ({'records' if label == 'decay' else 'total'} less the rung's own "
+                                     "free-decay damping: "
                                      f"{float(nu_equivalent(a5, omega_d, nu, alpha, beta)):.4g} - "
                                      f"{float(np.polyval(coef, a5)):.4g} 1/s at 5 deg)"))
 
