@@ -23,3 +23,28 @@ def shared_cache_dir(tmp_path_factory) -> Path:
     d.mkdir(parents=True, exist_ok=True)
     return d
 
+
+
+@pytest.fixture(scope="module")
+def c11_cli_cache(shared_cache_dir):
+    """``ROLLKIT_CACHE_DIR`` set to the run's shared radiation cache for a module, the C11's zero-speed
+    radiation model in it (built once per run: :func:`shared_cache_dir`)."""
+    from rollkit.cli import commands as cli
+    from rollkit.ship import load_ship
+
+    ship_file = str(Path(__file__).resolve().parents[1] / "data" / "c11" / "ship.json")
+    mp = pytest.MonkeyPatch()
+    mp.setenv("ROLLKIT_CACHE_DIR", str(shared_cache_dir))
+    cli._radiation_model(load_ship(ship_file), ship_file, 0.0)
+    yield shared_cache_dir
+    mp.undo()
+
+
+def cli_status(argv: list[str]) -> int:
+    """``rollkit`` with ``argv`` in this process: its exit status (argparse's exits included)."""
+    from rollkit.cli import commands as cli
+
+    try:
+        return cli.main(argv)
+    except SystemExit as exc:
+        return int(exc.code)

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import cli_status
 import xarray as xr
 
 from rollkit.cli import commands as cli
@@ -21,22 +22,11 @@ SHIP = str(REPO / "data" / "c11" / "ship.json")
 
 
 @pytest.fixture(scope="module")
-def cache(tmp_path_factory):
-    d = tmp_path_factory.mktemp("rollkit-cache")
-    mp = pytest.MonkeyPatch()
-    mp.setenv("ROLLKIT_CACHE_DIR", str(d))
-    from rollkit.ship import load_ship
-
-    cli._radiation_model(load_ship(SHIP), SHIP, 0.0)
-    yield d
-    mp.undo()
+def cache(c11_cli_cache):
+    return c11_cli_cache
 
 
-def _main(argv: list[str]) -> int:
-    try:
-        return cli.main(argv)
-    except SystemExit as exc:
-        return int(exc.code)
+_main = cli_status
 
 
 def _json(capsys, *argv: str) -> dict:

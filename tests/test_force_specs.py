@@ -14,8 +14,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import cli_status
 
-from rollkit.cli import commands as cli
 from rollkit.dynamics import force_specs as fs
 from rollkit.dynamics import forces as fm
 
@@ -50,22 +50,11 @@ class NotAModel:
 
 
 @pytest.fixture(scope="module")
-def cache(tmp_path_factory):
-    d = tmp_path_factory.mktemp("rollkit-cache")
-    mp = pytest.MonkeyPatch()
-    mp.setenv("ROLLKIT_CACHE_DIR", str(d))
-    from rollkit.ship import load_ship
-
-    cli._radiation_model(load_ship(SHIP), SHIP, 0.0)
-    yield d
-    mp.undo()
+def cache(c11_cli_cache):
+    return c11_cli_cache
 
 
-def _main(argv: list[str]) -> int:
-    try:
-        return cli.main(argv)
-    except SystemExit as exc:
-        return int(exc.code)
+_main = cli_status
 
 
 def _write(path: Path, forces) -> str:

@@ -53,8 +53,8 @@ def _missing() -> str | None:
 needs_browser = pytest.mark.skipif(_missing() is not None, reason=_missing() or "")
 
 
-@pytest.fixture(scope="module")
-def browser(tmp_path_factory):
+def start_chromium(profile_dir, logging_prefs: dict, page_load_timeout_s: float):
+    """Headless Debian chromium through chromedriver (selenium), a fresh profile, the given logs kept."""
     from selenium import webdriver
     from selenium.webdriver.chrome.service import Service
 
@@ -63,10 +63,16 @@ def browser(tmp_path_factory):
     options.binary_location = CHROMIUM
     for flag in FLAGS:
         options.add_argument(flag)
-    options.add_argument(f"--user-data-dir={tmp_path_factory.mktemp('chromium-profile')}")
-    options.set_capability("goog:loggingPrefs", {"browser": "ALL", "performance": "ALL"})
+    options.add_argument(f"--user-data-dir={profile_dir}")
+    options.set_capability("goog:loggingPrefs", logging_prefs)
     driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=options)
-    driver.set_page_load_timeout(60)
+    driver.set_page_load_timeout(page_load_timeout_s)
+    return driver
+
+
+@pytest.fixture(scope="module")
+def browser(tmp_path_factory):
+    driver = start_chromium(tmp_path_factory.mktemp("chromium-profile"), {"browser": "ALL", "performance": "ALL"}, 60)
     yield driver
     driver.quit()
 
