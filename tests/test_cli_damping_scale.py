@@ -101,3 +101,18 @@ def test_scale_one_with_none_and_a_sea_with_a_file_without_omega(cache, capsys, 
     b = _json(capsys, *sea, "--roll-damping", str(given))
     assert a["roll_std_deg"] == pytest.approx(b["roll_std_deg"], rel=1e-9)
 
+
+def test_sea_state_takes_a_scale(cache, capsys):
+    """``sea-state --damping-scale 0`` is the sea state without viscous damping (``--roll-damping none``)."""
+    base = ["sea-state", "--ship", SHIP, "--hs-m", "8", "--tp-s", "11.5", "--realisations", "2", "--duration-s", "900",
+            "--components", "40", "--settle-s", "100", "--scheduler", "synchronous"]
+    def run(*extra):
+        assert _main(base + list(extra) + ["--json"]) == 0
+        return json.loads(capsys.readouterr()[0])
+
+    zero = run("--damping-scale", "0")
+    none = run("--roll-damping", "none")
+    assert zero["damping_scale"] == 0.0
+    assert zero["largest_roll_deg"] == pytest.approx(none["largest_roll_deg"], rel=1e-9)
+    assert zero["probability_per_hour"] == pytest.approx(none["probability_per_hour"], rel=1e-9, abs=1e-12)
+

@@ -235,6 +235,14 @@ def test_a_users_class_is_checked_and_recorded(tmp_path):
                         forces=fm.standard_forces() + [Flat()])
     with pytest.raises(ValueError, match=r"force model .*Flat.*returned shape \(1, 3\), expected \(1, 6\)"):
         sim.simulate(None, duration_s=5.0)
+
+    class Broken(fm.ForceModel):
+        def force(self, t, q, v, stage):
+            return np.full(q.shape, np.nan)
+
+    sim = HullSimulator(ship, "3dof", radiation_model=sim.rad, forces=fm.standard_forces() + [Broken()])
+    with pytest.raises(ValueError, match=r"force model .*Broken.*non-finite values from a finite state"):
+        sim.simulate(None, duration_s=5.0)
     with pytest.warns(RollkitWarning, match="defines no parameters"):
         fs.force_spec([Quiet(k=3.0)])
     with warnings.catch_warnings():

@@ -278,9 +278,12 @@ def add_sea_state_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--heading-deg", type=float, default=None, help="mean wave heading [deg]: 0 following, 180 head")
     p.add_argument("--speed-kn", type=float, default=None, help="forward speed [kn] (default 0)")
     p.add_argument("--rung", choices=["gz", "3dof", "6dof"], default=None,
-                   help="gz (default: Grim's effective wave) or 3dof/6dof (the sea at the stations, ~50x slower)")
+                   help="gz (default: Grim's effective wave) or 3dof/6dof (the sea at the stations; 6dof some 13 s "
+                        "per hour of sea on one core)")
     p.add_argument("--roll-damping", default=None, metavar="none|ikeda|decay|FILE.json",
                    help="viscous roll damping (default ikeda)")
+    p.add_argument("--damping-scale", type=float, default=None, metavar="FACTOR",
+                   help="multiply the viscous roll damping by FACTOR (>= 0, default 1), as simulate --damping-scale")
     p.add_argument("--decay", nargs="+", default=[], metavar="REC.csv", help="decay records (--roll-damping decay)")
     p.add_argument("--dt-s", type=float, default=None, help="fixed time step [s]")
     p.add_argument("--scheduler", default=None,
@@ -318,7 +321,8 @@ def sea_state_command(args: argparse.Namespace) -> int:
     speed = (args.speed_kn or 0.0) * KNOT_M_S
     spec = SeaSpec(rung=args.rung, roll_damping=kind, duration_s=float(args.duration_s), components=comps,
                    heading_rad=math.radians(args.heading_deg or 0.0), speed_m_s=speed, spreading_s=args.spreading_s,
-                   dt_s=args.dt_s, settle_s=float(args.settle_s), coefficients=coefficients)
+                   dt_s=args.dt_s, settle_s=float(args.settle_s), coefficients=coefficients,
+                   damping_scale=args.damping_scale if args.damping_scale is not None else 1.0)
     rad = _radiation_model(ship, args.ship, speed)
     ds = sea_state(ship, spectrum, realisations=args.realisations, seed=seed, spec=spec, radiation_model=rad,
                    scheduler=args.scheduler, workers=args.workers)
@@ -331,6 +335,7 @@ def sea_state_command(args: argparse.Namespace) -> int:
               "realisations": int(args.realisations), "duration_s": float(args.duration_s),
               "exposure_h": float(ds.attrs["exposure_h"]), "heading_deg": args.heading_deg or 0.0,
               "speed_kn": args.speed_kn or 0.0,
+              "damping_scale": args.damping_scale if args.damping_scale is not None else 1.0,
               "levels_deg": levels,
               "probability_per_hour": [float(x) for x in ds["probability_per_hour"].values],
               "probability_per_hour_lower": [float(x) for x in ds["probability_per_hour_lower"].values],

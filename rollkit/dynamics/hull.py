@@ -514,10 +514,8 @@ class HullSimulator:
             F = None
             for m in before:   # the models' forces in the order of the list (the memory after the linear terms)
                 f = m.force(t, qf, vf, stage)
-                if f is not None and np.shape(f) != qf.shape:
-                    raise ValueError(f"force model {m!r}: force() returned shape {np.shape(f)}, expected "
-                                     f"{qf.shape} (batch, 6) [N, N m]")
                 if f is not None:
+                    _check_model_force(m, f, qf, vf)
                     if F is None:
                         F = f
                     else:
@@ -529,10 +527,8 @@ class HullSimulator:
             Fa -= qa @ CaT
             for m in after:
                 f = m.force(t, qf, vf, stage)
-                if f is not None and np.shape(f) != qf.shape:
-                    raise ValueError(f"force model {m!r}: force() returned shape {np.shape(f)}, expected "
-                                     f"{qf.shape} (batch, 6) [N, N m]")
                 if f is not None:
+                    _check_model_force(m, f, qf, vf)
                     Fa += f if full else f[:, act]
             return Fa @ MinvT
 
@@ -775,6 +771,15 @@ def _wave_heading(w) -> float:
         e = w.amplitude_m**2
         return float(math.atan2(np.sum(e * np.sin(w.heading_rad)), np.sum(e * np.cos(w.heading_rad))))
     return float(w.heading_rad)
+
+
+def _check_model_force(model, f, q: np.ndarray, v: np.ndarray) -> None:
+    """Refuse a model's force of the wrong shape, or non-finite from a finite state (the model's fault, named)."""
+    if np.shape(f) != q.shape:
+        raise ValueError(f"force model {model!r}: force() returned shape {np.shape(f)}, expected {q.shape} "
+                         "(batch, 6) [N, N m]")
+    if not np.all(np.isfinite(f)) and np.all(np.isfinite(q)) and np.all(np.isfinite(v)):
+        raise ValueError(f"force model {model!r}: force() returned non-finite values from a finite state")
 
 
 def _forces_are_standard(models) -> bool:

@@ -74,6 +74,7 @@ class SeaSpec:
     dt_s: float | None = None
     settle_s: float = 300.0
     coefficients: dict | None = None
+    damping_scale: float = 1.0
 
 
 def _batch(ship: Ship, spectrum: Spectrum, spec: SeaSpec, seeds: Sequence[int], rad: RadiationModel) -> list[tuple]:
@@ -90,7 +91,7 @@ def _batch(ship: Ship, spectrum: Spectrum, spec: SeaSpec, seeds: Sequence[int], 
         forces = grim_forces(rung=rung, speed_m_s=spec.speed_m_s)
     ds = simulate_sea(ship, seas, rung=rung, roll_damping=spec.roll_damping, coefficients=spec.coefficients,
                       speed_m_s=spec.speed_m_s, duration_s=spec.duration_s, dt_s=spec.dt_s, roll0_rad=spec.roll0_rad,
-                      radiation_model=rad, forces=forces)
+                      radiation_model=rad, forces=forces, damping_scale=spec.damping_scale)
     if forces is not None:
         ds.attrs["rung"] = f"{rung} on Grim's effective wave"
     t = ds["time"].values
