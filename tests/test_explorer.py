@@ -300,6 +300,33 @@ def test_widget_redraws_on_a_slider_change(cache) -> None:
         app.close()
 
 
+def test_widget_gives_the_wave_by_its_period(cache) -> None:
+    """The wave-by toggle: a period of 12.95 s is λ = g T²/2π = 261.8 m (deep water), the C11's Lpp within
+    0.1 %: the same steady roll as λ/Lpp = 1 within 0.5°, and the command line gives the period."""
+    app = ex.parametric_roll_explorer(SHIP, synchronous=True, map_enabled=False, duration_s=600.0)
+    try:
+        by_length = app.explorer.result(app.explorer.last[1])["steady_amplitude_deg"]
+        assert app.controls["wave_period_s"].disabled and not app.controls["lambda_over_lpp"].disabled
+        app.controls["wave_period_s"].value = 12.95
+        app.controls["wave_given"].value = "period"
+        state = app.state_from_controls()
+        assert state.lambda_over_lpp is None and state.wave_period_s == pytest.approx(12.95)
+        assert app.controls["lambda_over_lpp"].disabled and not app.controls["wave_period_s"].disabled
+        argv = shlex.split(app.command.value.splitlines()[0])
+        assert argv[argv.index("--wave-period-s") + 1] == "12.95" and "--wave-length-m" not in argv
+        by_period = app.explorer.result(app.explorer.last[1])["steady_amplitude_deg"]
+        assert by_period == pytest.approx(by_length, abs=0.5)
+    finally:
+        app.close()
+    started = ex.parametric_roll_explorer(SHIP, synchronous=True, map_enabled=False, duration_s=100.0,
+                                          lambda_over_lpp=None, wave_period_s=14.19)
+    try:   # settings that give a period open in period mode
+        assert started.controls["wave_given"].value == "period"
+        assert started.state_from_controls().wave_period_s == pytest.approx(14.19)
+    finally:
+        started.close()
+
+
 def test_widget_runs_in_the_background_and_drops_stale_runs(cache, tmp_path) -> None:
     app = ex.parametric_roll_explorer(SHIP, duration_s=300.0)
     try:

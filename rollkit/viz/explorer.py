@@ -274,9 +274,15 @@ class ExplorerWidget:
             "sea": cls(w.Dropdown(options=list(SEAS), value=s.sea, description="sea", **_small()), "sea"),
             "wave_height_m": cls(w.FloatSlider(value=s.wave_height_m, min=0.0, max=15.0, step=0.5,
                                                description="H [m]", **slider), "height"),
+            "wave_given": cls(w.ToggleButtons(options=[("λ/Lpp", "length"), ("period", "period")],
+                                              value="length" if s.lambda_over_lpp is not None else "period",
+                                              description="wave by", style={"button_width": "80px"}), "wave-given"),
             "lambda_over_lpp": cls(w.FloatSlider(value=s.lambda_over_lpp if s.lambda_over_lpp is not None else 1.0,
                                                  min=0.4, max=2.0, step=0.05, description="λ/Lpp [-]", **slider),
                                    "lambda"),
+            "wave_period_s": cls(w.FloatSlider(value=s.wave_period_s if s.wave_period_s is not None else 12.95,
+                                               min=5.0, max=25.0, step=0.05, description="T [s]", **slider),
+                                 "period"),
             "heading_deg": cls(w.Dropdown(options=[(f"{k} ({v:g}°)", v) for k, v in HEADINGS.items()]
                                           + ([] if s.heading_deg in HEADINGS.values() else
                                              [(f"given ({s.heading_deg:g}°)", s.heading_deg)]),
@@ -315,8 +321,8 @@ class ExplorerWidget:
         self.save_button.on_click(self._on_save)
         self.images = {name: cls(w.Image(format="png", layout=w.Layout(width=width)), name)
                        for name, width in (("trace", "100%"), ("gz", "33%"), ("floquet", "33%"), ("map", "33%"))}
-        left = w.VBox([self.controls[k] for k in ("sea", "wave_height_m", "lambda_over_lpp", "heading_deg",
-                                                   "speed_kn", "hs_m", "tp_s", "seed")])
+        left = w.VBox([self.controls[k] for k in ("sea", "wave_height_m", "wave_given", "lambda_over_lpp",
+                                                   "wave_period_s", "heading_deg", "speed_kn", "hs_m", "tp_s", "seed")])
         right = w.VBox([self.controls[k] for k in ("kg_m", "kxx_m", "damping", "damping_scale", "rung",
                                                     "duration_s")] + [w.HBox([self.save_path, self.save_button])])
         self.widget = cls(w.VBox([w.HBox([left, right]), w.HBox([self.amplitude, self.progress]), self.status,
@@ -333,21 +339,26 @@ class ExplorerWidget:
         c = {k: v.value for k, v in self.controls.items()}
         kg = None if abs(c["kg_m"] - self._kg0) < 1e-9 else float(c["kg_m"])
         kxx = None if abs(c["kxx_m"] - self._kxx0) < 1e-9 else float(c["kxx_m"])
+        by_period = c["wave_given"] == "period"
         return self.explorer.state.replace(
-            sea=c["sea"], wave_height_m=float(c["wave_height_m"]), lambda_over_lpp=float(c["lambda_over_lpp"]),
-            wave_period_s=None, heading_deg=float(c["heading_deg"]), speed_kn=float(c["speed_kn"]), kg_m=kg,
+            sea=c["sea"], wave_height_m=float(c["wave_height_m"]),
+            lambda_over_lpp=None if by_period else float(c["lambda_over_lpp"]),
+            wave_period_s=float(c["wave_period_s"]) if by_period else None, heading_deg=float(c["heading_deg"]), speed_kn=float(c["speed_kn"]), kg_m=kg,
             kxx_m=kxx, damping=c["damping"], damping_scale=float(c["damping_scale"]), rung=c["rung"],
             duration_s=float(c["duration_s"]), hs_m=float(c["hs_m"]), tp_s=float(c["tp_s"]), seed=int(c["seed"]))
 
     def _sea_controls(self) -> None:
         regular = self.controls["sea"].value == "regular"
-        for k in ("wave_height_m", "lambda_over_lpp"):
+        by_period = self.controls["wave_given"].value == "period"
+        for k in ("wave_height_m", "wave_given"):
             self.controls[k].disabled = not regular
+        self.controls["lambda_over_lpp"].disabled = not regular or by_period
+        self.controls["wave_period_s"].disabled = not regular or not by_period
         for k in ("hs_m", "tp_s", "seed"):
             self.controls[k].disabled = regular
 
     def _on_change(self, change: dict | None = None) -> None:
-        if change is not None and change.get("owner") is self.controls["sea"]:
+        if change is not None and change.get("owner") in (self.controls["sea"], self.controls["wave_given"]):
             self._sea_controls()
         self.refresh()
 
