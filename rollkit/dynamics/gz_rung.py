@@ -95,6 +95,17 @@ class GZSimulator:
 
         self.restoring = restoring if restoring is not None else RestoringChange()
 
+    def share_tables(self, cache: dict) -> None:
+        """Keep the GZ tables (:meth:`table`, keyed by wave) in ``cache``, a dict shared with other simulators.
+
+        The caller shares one dict only between simulators of the same hull, table resolution
+        (:attr:`heel`, :attr:`n_crest`) and Smith setting: the sweep's per-ship cache and the
+        explorer's per-ship cache do. The tables do not depend on the speed or the damping.
+        """
+        if not isinstance(cache, dict):
+            raise TypeError(f"share_tables: expected a dict, got {type(cache).__name__}")
+        self._tables = cache
+
     def with_form(self, flare: float = 1.0, bilge: float = 0.0) -> "GZSimulator":
         """The same simulator on the ship with its hull's form changed (built once per form, kept on this one).
 

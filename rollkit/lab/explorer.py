@@ -456,7 +456,7 @@ class Explorer:
                 radiation = "constant" if state.rung == "gz" else "memory"
                 sim = ship_simulator(ship, state.rung, speed_m_s=speed, radiation_model=rad, radiation=radiation)
                 if state.rung == "gz":   # one GZ-table cache per ship (the tables do not depend on the speed)
-                    sim._tables = self._tables.setdefault(self._ship_key(state)[:2], {})
+                    sim.share_tables(self._tables.setdefault(self._ship_key(state)[:2], {}))
                 self._simulators[key] = sim
             return self._simulators[key]
 

@@ -529,14 +529,13 @@ def _gz_run(ship: Ship, rad: RadiationModel, spec: SweepSpec, wave: RegularWave 
     sim = GZSimulator(ship, speed_m_s=speed, radiation_model=rad, smith=True,
                       capsize_angle_rad=spec.capsize_angle_rad)
     sim.roll_damping = _damper(spec, ship, rad, wave, speed, coefficients, simulator=sim)
-    if isinstance(getattr(sim, "_tables", None), dict):
-        key = (_ship_fingerprint(ship), sim.smith, sim.n_crest, sim.heel.tobytes())
-        if key not in _GZ_TABLES and len(_GZ_TABLES) >= 8:
-            _GZ_TABLES.clear()
-        shared = _GZ_TABLES.setdefault(key, {})
-        if len(shared) >= _CACHE_LIMIT:
-            shared.clear()
-        sim._tables = shared
+    key = (_ship_fingerprint(ship), sim.smith, sim.n_crest, sim.heel.tobytes())
+    if key not in _GZ_TABLES and len(_GZ_TABLES) >= 8:
+        _GZ_TABLES.clear()
+    shared = _GZ_TABLES.setdefault(key, {})
+    if len(shared) >= _CACHE_LIMIT:
+        shared.clear()
+    sim.share_tables(shared)
     integrate = sim.simulate if dataset else sim.run
     return integrate(wave, duration_s=spec.duration_s, dt_s=spec.dt_s, roll0_rad=spec.roll0_rad)
 
