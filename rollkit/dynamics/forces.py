@@ -17,10 +17,14 @@ sum in the order of the list. Each model is a small class with up to four hooks:
     1: ``t + dt/2``, 2: ``t + dt``): the ``(batch, 6)`` force about G [N, N m], or None.
 
 The standard list (:func:`standard_forces`) is today's model: :class:`HydrostaticFroudeKrylov`,
-:class:`Diffraction`, :class:`RollDamping`, :class:`Radiation` and :class:`StationKeeping`. With
-exactly that list (and numba) the simulator runs its compiled loop
-(:mod:`rollkit.dynamics.hull_loop`), which holds the same pieces in machine code; any other list
-(an added :class:`ConstantForce`, a user's class) runs the Python loop, which sums the list.
+:class:`Diffraction`, :class:`RollDamping`, :class:`Radiation` and :class:`StationKeeping`; the
+default list (:func:`default_forces`) adds :class:`CourseKeeping` on the 6dof rung under way.
+With the standard list, alone or with linear-only models such as CourseKeeping (and numba), the
+simulator runs its compiled loop (:mod:`rollkit.dynamics.hull_loop`), which holds the same
+pieces in machine code, in regular waves and irregular seas; any other list (an added
+:class:`ConstantForce`, a user's class) runs the Python loop, which sums the list. A list holds
+each of :data:`SINGLE_MODELS` at most once (:func:`check_force_list`); a run file names a list
+(:mod:`rollkit.dynamics.force_specs`).
 Adding a force — wind heel, an anti-roll tank, a rudder — is a new class here or in user code,
 not an edit of the simulator.
 """

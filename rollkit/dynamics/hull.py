@@ -3,8 +3,9 @@
 The strip-theory hybrid time-domain model of Turk, Prpić-Oršić & Guedes Soares (the paper's
 Eq. 3), as named, composable force models (the xdyn way: a run is a ship, a wave and a list
 of forces, each testable alone; the classes are in :mod:`rollkit.dynamics.forces`, the list is
-:attr:`HullSimulator.forces`, default :func:`~rollkit.dynamics.forces.standard_forces`). The wave
-is a :class:`RegularWave` or an :class:`~rollkit.core.seas.IrregularSea` (every rung):
+:attr:`HullSimulator.forces`, default :func:`~rollkit.dynamics.forces.default_forces`). The wave
+is a :class:`RegularWave`, an :class:`~rollkit.core.seas.IrregularSea` or any
+:class:`rollkit.core.wave_protocol.Wave` (every rung):
 
 ``HydrostaticFroudeKrylov``
     pressure integrated over the wetted part of every station at the instantaneous pose
