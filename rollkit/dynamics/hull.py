@@ -4,8 +4,8 @@ The strip-theory hybrid time-domain model of Turk, Prpić-Oršić & Guedes Soare
 Eq. 3), as named, composable force models (the xdyn way: a run is a ship, a wave and a list
 of forces, each testable alone; the classes are in :mod:`rollkit.dynamics.forces`, the list is
 :attr:`HullSimulator.forces`, default :func:`~rollkit.dynamics.forces.default_forces`). The wave
-is a :class:`RegularWave`, an :class:`~rollkit.core.seas.IrregularSea` or any
-:class:`rollkit.core.wave_protocol.Wave` (every rung):
+is a :class:`RegularWave` or an :class:`~rollkit.core.seas.IrregularSea` (every rung), or any
+:class:`rollkit.core.wave_protocol.Wave` (the 3dof/6dof rungs, as the sea of its components):
 
 ``HydrostaticFroudeKrylov``
     pressure integrated over the wetted part of every station at the instantaneous pose
