@@ -164,7 +164,6 @@ def test_explorer_live_in_jupyterlab(lab, browser) -> None:
     from selenium.webdriver.common.keys import Keys
     from selenium.webdriver.support.ui import Select
 
-    t0 = time.perf_counter()
     driver = browser
     driver.get(lab["url"])
     _until(driver, lambda d: d.execute_script(
@@ -184,11 +183,9 @@ def test_explorer_live_in_jupyterlab(lab, browser) -> None:
     readout.click()
     readout.send_keys(Keys.CONTROL, "a")
     readout.send_keys("4", Keys.ENTER)
-    t_change = time.perf_counter()
     _until(driver, lambda d: "--wave-height-m 4 " in d.find_element(
         "css selector", ".rollkit-command textarea").get_attribute("value")
         and _text(d, ".rollkit-amplitude") != first_text, message="no redraw after the slider moved")
-    redraw_s = time.perf_counter() - t_change
     assert _image(driver, ".rollkit-trace") != first_src, "the roll trace's figure did not change"
     kernel_s = [_kernel_redraw_s(driver)]
     # a second move (4.5 m) and back (4 m): the redraw times of a user moving on
@@ -218,5 +215,5 @@ def test_explorer_live_in_jupyterlab(lab, browser) -> None:
     assert abs(_degrees(hull_text) - hull_cli) <= 0.5, (hull_text, hull_cli)
     errors = [e["message"] for e in driver.get_log("browser") if e["level"] == "SEVERE"]
     assert not errors, f"console errors: {errors}"
-    print(f"browser test: gz redraw seen {redraw_s:.2f} s after the change (kernel: {', '.join(f'{k:.2f}' for k in kernel_s)} s); gz {_degrees(gz_text):.2f} vs CLI "
-          f"{gz_cli:.2f} deg; 3dof {_degrees(hull_text):.2f} vs CLI {hull_cli:.2f} deg; {time.perf_counter() - t0:.0f} s")
+    print(f"browser test: the explorer reported redraws of {', '.join(f'{k:.2f}' for k in kernel_s)} s; gz "
+          f"{_degrees(gz_text):.2f} vs CLI {gz_cli:.2f} deg; 3dof {_degrees(hull_text):.2f} vs CLI {hull_cli:.2f} deg")

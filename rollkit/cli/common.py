@@ -211,9 +211,7 @@ def hull_forces(args: argparse.Namespace, rung: str, radiation: str, speed_m_s: 
         raise ValueError(f"{course_flag(args)}: the 3dof rung has no yaw (heave, roll and pitch only); the autopilot "
                          "is the 6dof rung's (on by default under way)")
     if path is None:
-        if keep is None:
-            return fm.default_forces(radiation, rung=rung, speed_m_s=speed_m_s)
-        return fm.standard_forces(radiation) + ([fm.CourseKeeping()] if keep else [])
+        return fm.forces_with_course_keeping(radiation, keep, rung=rung, speed_m_s=speed_m_s)
     if keep is not None:
         raise ValueError(f"{course_flag(args)}: with --forces {path} the file names the force list (add or leave out "
                          '{"model": "course_keeping"} there)')

@@ -41,7 +41,7 @@ from rollkit.damping.roll import RollDampingBatch
 
 __all__ = ["ConstantForce", "CourseKeeping", "Diffraction", "ForceModel", "HydrostaticFroudeKrylov", "Radiation", "RollDamping",
            "RunSetup", "SINGLE_MODELS", "StationKeeping", "check_force_list", "default_forces",
-           "standard_forces"]
+           "forces_with_course_keeping", "standard_forces"]
 
 
 @dataclass
@@ -219,13 +219,7 @@ class _SeaStations:
         roll = np.ascontiguousarray(q[:, 3])
         f = pressure_sea.sea_forces_compiled(sim.pressure, np.ascontiguousarray(heave), roll, pitch, zeta, zx,
                                              self.kappa, c, d)
-        out = np.zeros((q.shape[0], 6))
-        out[:, 0] = f[0]
-        out[:, 2] = f[1] - sim.mass * sim.pressure.g
-        out[:, 3:6] = f[2:5].T
-        if sim.heel_arm:
-            out[:, 3] += sim.heel_arm * np.cos(roll) * f[1]
-        return out
+        return sim._pressure_forces(f, roll)
 
 
 class Diffraction(ForceModel):
@@ -479,7 +473,13 @@ def default_forces(radiation: str = "memory", *, rung: str = "6dof", speed_m_s: 
     at 10 kn yaws 746° in 300 s of calm water), and a tank model at speed is steered or towed
     on its course. The ``3dof`` rung has no yaw, so its list is the standard one.
     """
-    models = standard_forces(radiation)
-    if rung == "6dof" and speed_m_s > 0:
-        models.append(CourseKeeping())
-    return models
+    return forces_with_course_keeping(radiation, None, rung=rung, speed_m_s=speed_m_s)
+
+
+def forces_with_course_keeping(radiation: str, course_keeping: bool | None, *, rung: str = "6dof",
+                               speed_m_s: float = 0.0) -> list[ForceModel]:
+    """:func:`standard_forces` with a :class:`CourseKeeping` autopilot when ``course_keeping`` is True,
+    without when False, and by default (None) on the 6dof rung under way (:func:`default_forces`)."""
+    if course_keeping is None:
+        course_keeping = rung == "6dof" and speed_m_s > 0
+    return standard_forces(radiation) + ([CourseKeeping()] if course_keeping else [])

@@ -272,7 +272,15 @@ class HullSimulator:
             # acts on the 3dof rung too (only the surge motion is held there)
             f = self.pressure.forces_array(heave, roll, pitch, zeta, zx, wave["k"],
                                            stretching=self.stretching, smith=self.smith, tilt_arm=True)
-        out = np.zeros((nb, 6))
+        return self._pressure_forces(f, roll)
+
+    def _pressure_forces(self, f: np.ndarray, roll: np.ndarray) -> np.ndarray:
+        """The pressure kernel's ``(F_x, F_z, M_x, M_y, M_z)`` rows (5, batch) as forces about G, (batch, 6).
+
+        The weight is added to ``F_z``, and G's transverse offset adds the buoyancy's moment
+        ``y_G cos φ F_z`` (the regular-wave and the irregular-sea kernels alike).
+        """
+        out = np.zeros((f.shape[1], 6))
         out[:, 0] = f[0]
         out[:, 2] = f[1] - self.mass * self.pressure.g
         out[:, 3:6] = f[2:5].T
@@ -513,12 +521,14 @@ class HullSimulator:
                 vf_buf[:, act] = va
                 qf, vf = qf_buf, vf_buf
             F = None
+            parts = []
             for m in before:   # the models' forces in the order of the list (the memory after the linear terms)
                 f = m.force(t, qf, vf, stage)
                 if f is not None:
-                    _check_model_force(m, f, qf, vf)
+                    _check_shape(m, f, qf)
+                    parts.append((m, f))
                     if F is None:
-                        F = f
+                        F = f.copy()
                     else:
                         F += f
             if F is None:
@@ -529,8 +539,13 @@ class HullSimulator:
             for m in after:
                 f = m.force(t, qf, vf, stage)
                 if f is not None:
-                    _check_model_force(m, f, qf, vf)
+                    _check_shape(m, f, qf)
+                    parts.append((m, f))
                     Fa += f if full else f[:, act]
+            if not np.isfinite(Fa).all() and np.isfinite(qf).all() and np.isfinite(vf).all():
+                bad = [m for m, f in parts if not np.isfinite(f).all()]
+                if bad:   # a model's fault (a state that blew up is the monitor's NumericalBlowUp)
+                    raise ValueError(f"force model {bad[0]!r}: force() returned non-finite values from a finite state")
             return Fa @ MinvT
 
         qa, va = q[:, act].copy(), v[:, act].copy()
@@ -774,13 +789,11 @@ def _wave_heading(w) -> float:
     return float(w.heading_rad)
 
 
-def _check_model_force(model, f, q: np.ndarray, v: np.ndarray) -> None:
-    """Refuse a model's force of the wrong shape, or non-finite from a finite state (the model's fault, named)."""
+def _check_shape(model, f, q: np.ndarray) -> None:
+    """Refuse a model's force of the wrong shape, naming the model."""
     if np.shape(f) != q.shape:
         raise ValueError(f"force model {model!r}: force() returned shape {np.shape(f)}, expected {q.shape} "
                          "(batch, 6) [N, N m]")
-    if not np.all(np.isfinite(f)) and np.all(np.isfinite(q)) and np.all(np.isfinite(v)):
-        raise ValueError(f"force model {model!r}: force() returned non-finite values from a finite state")
 
 
 def _forces_are_standard(models) -> bool:

@@ -248,12 +248,8 @@ def ship_simulator(ship: Ship, rung: str, *, speed_m_s: float, radiation_model: 
                            capsize_angle_rad=capsize_angle_rad, restoring=restoring)
     from rollkit.dynamics import forces as fm
 
-    if forces is not None:
-        models = list(forces)
-    elif course_keeping is None:
-        models = fm.default_forces(radiation, rung=rung, speed_m_s=speed_m_s)
-    else:
-        models = fm.standard_forces(radiation) + ([fm.CourseKeeping()] if course_keeping else [])
+    models = (list(forces) if forces is not None
+              else fm.forces_with_course_keeping(radiation, course_keeping, rung=rung, speed_m_s=speed_m_s))
     return HullSimulator(ship, rung, speed_m_s=speed_m_s, radiation=radiation, stretching=stretching, smith=smith,
                          radiation_model=radiation_model, capsize_angle_rad=capsize_angle_rad, heel_arm_m=tcg,
                          forces=models)
